@@ -1,0 +1,17 @@
+// Vocabulary types shared by every module: complex scalars, vectors and matrices.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <complex>
+
+namespace synth {
+
+using Complex = std::complex<double>;
+using VectorXc = Eigen::Matrix<Complex, Eigen::Dynamic, 1>;
+using MatrixXc = Eigen::Matrix<Complex, Eigen::Dynamic, Eigen::Dynamic>;
+
+// The imaginary unit; named so that formulas read like the documentation.
+inline constexpr Complex kI{0.0, 1.0};
+
+}  // namespace synth
