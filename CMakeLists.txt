@@ -30,7 +30,8 @@ if(SYNTH_BUILD_TESTS)
 endif()
 
 # Module libraries in dependency order: each may use only those above it.
-foreach(module core solver estimate io mechanisms cli)
+set(SYNTH_MODULES core solver estimate io mechanisms cli CACHE STRING "Modules to build")
+foreach(module ${SYNTH_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})
   endif()

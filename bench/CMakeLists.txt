@@ -1,0 +1,5 @@
+add_executable(tracker_bench tracker_bench.cc)
+target_link_libraries(tracker_bench PRIVATE synth_solver)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake AND TARGET synth_estimate)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake)
+endif()

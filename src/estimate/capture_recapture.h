@@ -1,0 +1,86 @@
+// Capture–mark–recapture estimates of the number of solutions from monodromy loops, following
+// Hauenstein & Sherman, "Using monodromy to statistically estimate the number of solutions"
+// (2020, arXiv:2005.00327, §3) and docs/ALGORITHMS.md §4.
+//
+// A monodromy loop k tracks its start points S (the solutions known when the loop was created,
+// the *marked* set) around a random loop in parameter space to its endpoints E. With
+// S = #S, E = #E (E < S when paths fail) and R = #(S ∩ E) (the recaptures), and z the normal
+// quantile of the interval (1.96 for 95%):
+//
+//   Lincoln–Petersen   β = S·E / R,
+//                      Var(β) = (S+1)(E+1)(S−R)(E−R) / ((R+1)²(R+2)),
+//                      interval β ± z·√Var(β).  Not available when R = 0 (β would be infinite).
+//   Chapman (1951)     β = (S+1)(E+1)/(R+1) − 1, with the same Var(β) and interval. Less biased
+//                      for small samples and finite at R = 0: always available.
+//                      (D. G. Chapman, "Some properties of the hypergeometric distribution with
+//                      applications to zoological sample censuses", Univ. Calif. Publ. Stat. 1,
+//                      131–160, 1951.)
+//   Schnabel           over a window of loops k:  β = Σ S_k·E_k / Σ R_k,
+//                      Var(1/β) = Σ R_k / (Σ S_k·E_k)²,
+//                      low = 1/(1/β + z·√Var(1/β)), high = 1/(1/β − z·√Var(1/β)),
+//                      high = +∞ when 1/β − z·√Var(1/β) ≤ 0. Not available when Σ R_k = 0.
+//
+// The paper uses a rolling window of the last w = 3 loops; the first loops use the min(w, k)
+// loops there are. Lincoln–Petersen and Chapman intervals collapse to a point whenever S = E = R
+// (their variance is 0), which also happens in early loops: never stop on a collapsed interval.
+// All arithmetic is in double (S·E reaches 1e12 for millions of solutions, exact in double).
+//
+// The functions are pure. Counts must satisfy 0 ≤ R ≤ min(S, E); anything else is a broken
+// invariant of the caller and aborts with a message.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace synth {
+
+// The counts of one loop's first pass.
+struct LoopCounts {
+  std::int64_t started = 0;     // #S: start points (the marked set)
+  std::int64_t ended = 0;       // #E: distinct endpoints of the paths that succeeded
+  std::int64_t recaptured = 0;  // R = #(S ∩ E)
+};
+
+// A point estimate with its confidence interval [low, high].
+struct Estimate {
+  bool available = false;  // false: "no estimate yet" (report an empty field, not a number)
+  double value = 0;        // the point estimate β
+  double low = 0;          // lower end of the interval (may lie below the known count)
+  double high = 0;         // upper end of the interval; may be +infinity (Schnabel)
+};
+
+// The three estimates after one loop.
+struct LoopEstimates {
+  Estimate lincoln_petersen;  // from this loop alone
+  Estimate chapman;           // from this loop alone
+  Estimate schnabel;          // from the rolling window ending at this loop
+};
+
+struct EstimatorOptions {
+  // Number of loops in the Schnabel rolling window (the paper uses 3). Must be ≥ 1.
+  int window = 3;
+  // Normal quantile of the intervals: 1.96 gives 95% intervals. Must be finite and > 0.
+  double z = 1.96;
+
+  // True when the options are usable; otherwise false with the bad field named in *why.
+  bool Validate(std::string* why) const;
+};
+
+// Lincoln–Petersen estimate from one loop; not available when R = 0.
+Estimate LincolnPetersen(const LoopCounts& loop, double z = 1.96);
+
+// Chapman's bias-corrected estimate from one loop; always available.
+Estimate Chapman(const LoopCounts& loop, double z = 1.96);
+
+// Schnabel estimate over the given loops (the whole span is the window); not available when
+// the span is empty or Σ R = 0.
+Estimate Schnabel(std::span<const LoopCounts> window, double z = 1.96);
+
+// The estimates after each loop k = 0, 1, ...: Lincoln–Petersen and Chapman from loop k, Schnabel
+// over loops max(0, k − window + 1) .. k. The options must pass Validate().
+std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
+                                         const EstimatorOptions& options);
+
+}  // namespace synth

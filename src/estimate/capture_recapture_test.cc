@@ -1,0 +1,216 @@
+#include "src/estimate/capture_recapture.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace synth {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Relative tolerance for hand-computed values: far below any formula slip, far above rounding.
+void ExpectClose(double actual, double expected) {
+  EXPECT_NEAR(actual, expected, 1e-12 * std::max(1.0, std::abs(expected)))
+      << "actual " << actual << " expected " << expected;
+}
+
+void ExpectEstimate(const Estimate& estimate, double value, double low, double high) {
+  ASSERT_TRUE(estimate.available);
+  ExpectClose(estimate.value, value);
+  ExpectClose(estimate.low, low);
+  if (std::isinf(high)) {
+    EXPECT_EQ(estimate.high, high);
+  } else {
+    ExpectClose(estimate.high, high);
+  }
+}
+
+TEST(LincolnPetersen, MatchesTheHandComputedEstimateAndInterval) {
+  // S = E = 10, R = 5: β = 10·10/5 = 20.
+  // Var = 11·11·(10−5)·(10−5) / (6²·7) = 3025/252 = 12.003968253968...
+  // √Var = 3.464675..., 1.96·√Var = 6.790761698..., interval (13.209238302, 26.790761698).
+  ExpectEstimate(LincolnPetersen({.started = 10, .ended = 10, .recaptured = 5}), 20.0,
+                 13.209238301600884, 26.790761698399116);
+}
+
+TEST(LincolnPetersen, UsesBothUnrecapturedSetsWhenPathsFail) {
+  // S = 20, E = 18 (two paths failed), R = 6: β = 20·18/6 = 60.
+  // Var = 21·19·14·12 / (7²·8) = 67032/392 = 171 exactly; 1.96·√171 = 25.630325788...
+  ExpectEstimate(LincolnPetersen({.started = 20, .ended = 18, .recaptured = 6}), 60.0,
+                 60.0 - 1.96 * std::sqrt(171.0), 60.0 + 1.96 * std::sqrt(171.0));
+  ExpectEstimate(LincolnPetersen({.started = 20, .ended = 18, .recaptured = 6}), 60.0,
+                 34.369674211980836, 85.63032578801916);
+}
+
+TEST(LincolnPetersen, ScalesTheIntervalWithZ) {
+  // S = E = 10, R = 5 with z = 1: 20 ± √(3025/252) = 20 ± 3.464674335917916.
+  ExpectEstimate(LincolnPetersen({.started = 10, .ended = 10, .recaptured = 5}, 1.0), 20.0,
+                 16.535325664082084, 23.464674335917916);
+}
+
+TEST(LincolnPetersen, IsNotAvailableWithoutRecaptures) {
+  EXPECT_FALSE(LincolnPetersen({.started = 10, .ended = 10, .recaptured = 0}).available);
+  EXPECT_FALSE(LincolnPetersen({.started = 1, .ended = 1, .recaptured = 0}).available);
+  EXPECT_FALSE(LincolnPetersen({.started = 0, .ended = 0, .recaptured = 0}).available);
+}
+
+TEST(LincolnPetersen, CollapsesToAPointWhenEveryStartIsRecaptured) {
+  // S = E = R = 7: β = 49/7 = 7 and Var = 0 because S − R = 0.
+  ExpectEstimate(LincolnPetersen({.started = 7, .ended = 7, .recaptured = 7}), 7.0, 7.0, 7.0);
+}
+
+TEST(LincolnPetersen, HandlesMillionsOfSolutionsInDouble) {
+  // S = E = 1e6, R = 2000: β = 1e12/2000 = 5e8.
+  // Var = (1e6+1)²·(998000)² / (2001²·2002) = 124252089475997.64...
+  ExpectEstimate(LincolnPetersen({.started = 1000000, .ended = 1000000, .recaptured = 2000}), 5e8,
+                 478152189.4247732, 521847810.5752268);
+}
+
+TEST(Chapman, MatchesTheHandComputedEstimateAndInterval) {
+  // S = E = 10, R = 5: β = 11·11/6 − 1 = 115/6 = 19.1666...; Var = 3025/252 as for
+  // Lincoln–Petersen, so the interval is 115/6 ± 6.790761698...
+  ExpectEstimate(Chapman({.started = 10, .ended = 10, .recaptured = 5}), 115.0 / 6.0,
+                 12.375904968267552, 25.957428365065784);
+  // S = 20, E = 18, R = 6: β = 21·19/7 − 1 = 57 − 1 = 56; Var = 171.
+  ExpectEstimate(Chapman({.started = 20, .ended = 18, .recaptured = 6}), 56.0, 30.36967421198084,
+                 81.63032578801916);
+}
+
+TEST(Chapman, IsFiniteWithoutRecaptures) {
+  // S = E = 10, R = 0: β = 11·11/1 − 1 = 120; Var = 11·11·10·10/(1²·2) = 6050;
+  // 1.96·√6050 = 152.452222..., interval (−32.452222, 272.452222).
+  ExpectEstimate(Chapman({.started = 10, .ended = 10, .recaptured = 0}), 120.0, -32.452222023819644,
+                 272.4522220238197);
+  // S = E = 1, R = 0 (the first loop moved the only known solution): β = 2·2/1 − 1 = 3;
+  // Var = 2·2·1·1/2 = 2.
+  ExpectEstimate(Chapman({.started = 1, .ended = 1, .recaptured = 0}), 3.0,
+                 3.0 - 1.96 * std::sqrt(2.0), 3.0 + 1.96 * std::sqrt(2.0));
+}
+
+TEST(Chapman, CollapsesToTheCountWhenEveryStartIsRecaptured) {
+  // S = E = R = 7: β = 8·8/8 − 1 = 7, Var = 0.
+  ExpectEstimate(Chapman({.started = 7, .ended = 7, .recaptured = 7}), 7.0, 7.0, 7.0);
+  // Also for the very first loop when it returns the one start: S = E = R = 1 gives 1.
+  ExpectEstimate(Chapman({.started = 1, .ended = 1, .recaptured = 1}), 1.0, 1.0, 1.0);
+}
+
+TEST(Schnabel, MatchesTheHandComputedEstimateOverAWindow) {
+  // Loops (10,10,5), (20,18,6), (30,30,15): ΣS·E = 100 + 360 + 900 = 1360, ΣR = 26.
+  // β = 1360/26 = 52.307692...; 1/β = 0.019117647; √Var(1/β) = √26/1360 = 0.0037492790;
+  // 1.96·√Var = 0.0073485869; low = 1/0.0264662340 = 37.78399...,
+  // high = 1/0.0117690602 = 84.96855...
+  const std::vector<LoopCounts> window = {{.started = 10, .ended = 10, .recaptured = 5},
+                                          {.started = 20, .ended = 18, .recaptured = 6},
+                                          {.started = 30, .ended = 30, .recaptured = 15}};
+  ExpectEstimate(Schnabel(window), 1360.0 / 26.0, 37.78399298575965, 84.96855232437103);
+}
+
+TEST(Schnabel, EqualsTheInverseFormulaOnOneLoop) {
+  // S = E = 10, R = 4: β = 25; 1/β = 0.04, √Var = 2/100 = 0.02, 1.96·0.02 = 0.0392:
+  // low = 1/0.0792 = 12.6262..., high = 1/0.0008 = 1250.
+  const std::vector<LoopCounts> window = {{.started = 10, .ended = 10, .recaptured = 4}};
+  ExpectEstimate(Schnabel(window), 25.0, 1.0 / 0.0792, 1250.0);
+}
+
+TEST(Schnabel, HasAnInfiniteUpperEndWhenTheInverseIntervalReachesZero) {
+  // S = E = 10, R = 3: 1/β = 0.03 < 1.96·√3/100 = 0.033948..., so high = +∞;
+  // low = 100/(3 + 1.96·√3) = 15.637657...
+  const std::vector<LoopCounts> three = {{.started = 10, .ended = 10, .recaptured = 3}};
+  ExpectEstimate(Schnabel(three), 100.0 / 3.0, 15.63765774853452, kInf);
+  // Exactly zero counts as infinite: R = 4, z = 2 gives 1/β = 0.04 = 2·(2/100).
+  const std::vector<LoopCounts> four = {{.started = 10, .ended = 10, .recaptured = 4}};
+  ExpectEstimate(Schnabel(four, 2.0), 25.0, 12.5, kInf);
+  // A single recapture: ΣR = 1 ≤ 1.96² always gives an open interval.
+  const std::vector<LoopCounts> one = {{.started = 1000, .ended = 1000, .recaptured = 1}};
+  EXPECT_EQ(Schnabel(one).high, kInf);
+}
+
+TEST(Schnabel, IsNotAvailableUntilSomethingIsRecaptured) {
+  const std::vector<LoopCounts> none = {{.started = 1, .ended = 1, .recaptured = 0},
+                                        {.started = 2, .ended = 2, .recaptured = 0}};
+  EXPECT_FALSE(Schnabel(none).available);
+  EXPECT_FALSE(Schnabel(std::span<const LoopCounts>()).available);
+  // One loop without recaptures in a window that has some still counts its S·E:
+  // ΣS·E = 100 + 360 = 460, ΣR = 6, β = 76.666...
+  const std::vector<LoopCounts> some = {{.started = 10, .ended = 10, .recaptured = 0},
+                                        {.started = 20, .ended = 18, .recaptured = 6}};
+  ExpectEstimate(Schnabel(some), 460.0 / 6.0, 42.58864960979481, 383.6530108794563);
+}
+
+TEST(Schnabel, CollapsesOnlyInTheLimitWhenEveryStartIsRecaptured) {
+  // S = E = R = 7: β = 7 but Var(1/β) = 7/49² > 0, so unlike Lincoln–Petersen the interval
+  // stays open: low = 49/(7 + 1.96·√7), high = 49/(7 − 1.96·√7).
+  const std::vector<LoopCounts> window = {{.started = 7, .ended = 7, .recaptured = 7}};
+  ExpectEstimate(Schnabel(window), 7.0, 49.0 / (7.0 + 1.96 * std::sqrt(7.0)),
+                 49.0 / (7.0 - 1.96 * std::sqrt(7.0)));
+}
+
+TEST(EstimateLoops, UsesARollingWindowThatStartsShort) {
+  const std::vector<LoopCounts> loops = {{.started = 1, .ended = 1, .recaptured = 0},
+                                         {.started = 2, .ended = 2, .recaptured = 1},
+                                         {.started = 3, .ended = 3, .recaptured = 1},
+                                         {.started = 5, .ended = 4, .recaptured = 2},
+                                         {.started = 7, .ended = 7, .recaptured = 3}};
+  const std::vector<LoopEstimates> estimates = EstimateLoops(loops, EstimatorOptions{});
+  ASSERT_EQ(estimates.size(), loops.size());
+  // k = 0: window {0}, ΣR = 0, so no Schnabel and no Lincoln–Petersen; Chapman 2·2/1 − 1 = 3.
+  EXPECT_FALSE(estimates[0].schnabel.available);
+  EXPECT_FALSE(estimates[0].lincoln_petersen.available);
+  ExpectClose(estimates[0].chapman.value, 3.0);
+  // k = 1: window {0, 1}: ΣS·E = 1 + 4 = 5, ΣR = 1, β = 5.
+  ExpectClose(estimates[1].schnabel.value, 5.0);
+  // k = 2: window {0, 1, 2}: ΣS·E = 1 + 4 + 9 = 14, ΣR = 2, β = 7.
+  ExpectClose(estimates[2].schnabel.value, 7.0);
+  // k = 3: window {1, 2, 3} (loop 0 drops out): ΣS·E = 4 + 9 + 20 = 33, ΣR = 4, β = 8.25.
+  ExpectClose(estimates[3].schnabel.value, 8.25);
+  // k = 4: window {2, 3, 4}: ΣS·E = 9 + 20 + 49 = 78, ΣR = 6, β = 13.
+  ExpectClose(estimates[4].schnabel.value, 13.0);
+  for (std::size_t k = 0; k < loops.size(); ++k) {
+    const std::size_t first = k >= 2 ? k - 2 : 0;
+    const Estimate schnabel = Schnabel(std::span(loops).subspan(first, k + 1 - first));
+    EXPECT_EQ(estimates[k].schnabel.available, schnabel.available) << "k = " << k;
+    EXPECT_EQ(estimates[k].schnabel.low, schnabel.low) << "k = " << k;
+    EXPECT_EQ(estimates[k].schnabel.high, schnabel.high) << "k = " << k;
+    EXPECT_EQ(estimates[k].lincoln_petersen.value, LincolnPetersen(loops[k]).value);
+    EXPECT_EQ(estimates[k].chapman.low, Chapman(loops[k]).low);
+  }
+}
+
+TEST(EstimateLoops, PassesWindowAndZThrough) {
+  const std::vector<LoopCounts> loops = {{.started = 10, .ended = 10, .recaptured = 5},
+                                         {.started = 20, .ended = 18, .recaptured = 6}};
+  const std::vector<LoopEstimates> estimates =
+      EstimateLoops(loops, EstimatorOptions{.window = 1, .z = 1.0});
+  ASSERT_EQ(estimates.size(), 2u);
+  // Window 1 at k = 1 is loop 1 alone: β = 360/6 = 60.
+  ExpectClose(estimates[1].schnabel.value, 60.0);
+  // z = 1: Lincoln–Petersen at k = 0 is 20 ± √(3025/252).
+  ExpectClose(estimates[0].lincoln_petersen.high, 23.464674335917916);
+  EXPECT_TRUE(EstimateLoops({}, EstimatorOptions{}).empty());
+}
+
+TEST(EstimatorOptions, RejectsABadWindowOrZAndNamesTheField) {
+  std::string why;
+  EXPECT_TRUE(EstimatorOptions{}.Validate(&why));
+  EXPECT_FALSE(EstimatorOptions{.window = 0}.Validate(&why));
+  EXPECT_NE(why.find("window"), std::string::npos) << why;
+  EXPECT_FALSE(EstimatorOptions{.z = 0}.Validate(&why));
+  EXPECT_NE(why.find("z must"), std::string::npos) << why;
+  EXPECT_FALSE(EstimatorOptions{.z = std::nan("")}.Validate(&why));
+  EXPECT_FALSE(EstimatorOptions{.z = kInf}.Validate(nullptr));
+}
+
+TEST(CaptureRecaptureDeathTest, AbortsOnCountsNoLoopCanProduce) {
+  EXPECT_DEATH(LincolnPetersen({.started = 3, .ended = 5, .recaptured = 4}), "inconsistent");
+  EXPECT_DEATH(Chapman({.started = -1, .ended = 0, .recaptured = 0}), "inconsistent");
+  const std::vector<LoopCounts> bad = {{.started = 2, .ended = 2, .recaptured = 3}};
+  EXPECT_DEATH(Schnabel(bad), "inconsistent");
+  EXPECT_DEATH(EstimateLoops(bad, EstimatorOptions{.window = 0}), "window");
+}
+
+}  // namespace
+}  // namespace synth

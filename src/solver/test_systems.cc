@@ -1,0 +1,125 @@
+#include "src/solver/test_systems.h"
+
+#include <algorithm>
+
+namespace synth {
+namespace {
+
+std::string Name(const char* prefix, int i) { return prefix + std::to_string(i); }
+
+}  // namespace
+
+PolynomialSystem DenseQuadraticFamily(int n) {
+  PolynomialSystem system;
+  for (int i = 0; i < n; ++i) system.variables.push_back(Name("x", i));
+  ExpressionPool& pool = *system.pool;
+  std::vector<ExprId> monomials = {pool.One()};
+  for (int j = 0; j < n; ++j) monomials.push_back(pool.Variable(j));
+  for (int j = 0; j < n; ++j) {
+    for (int k = j; k < n; ++k) monomials.push_back(pool.Mul(pool.Variable(j), pool.Variable(k)));
+  }
+  for (int i = 0; i < n; ++i) {
+    ExprId eq = pool.Zero();
+    for (std::size_t k = 0; k < monomials.size(); ++k) {
+      const int index = static_cast<int>(system.parameters.size());
+      system.parameters.push_back("c" + std::to_string(i) + "_" + std::to_string(k));
+      eq = pool.Add(eq, pool.Mul(pool.Parameter(index), monomials[k]));
+    }
+    system.equations.push_back(eq);
+  }
+  return system;
+}
+
+VectorXc DenseQuadraticStartParameters(int n, Complex gamma) {
+  const int per_equation = 1 + n + n * (n + 1) / 2;
+  VectorXc p = VectorXc::Zero(n * per_equation);
+  for (int i = 0; i < n; ++i) {
+    p[i * per_equation] = -gamma;
+    // Index of x_i^2 among the quadratic monomials x_j x_k, j <= k.
+    int index = 1 + n;
+    for (int j = 0; j < i; ++j) index += n - j;
+    p[i * per_equation + index] = gamma;
+  }
+  return p;
+}
+
+std::vector<VectorXc> DenseQuadraticStartSolutions(int n) {
+  std::vector<VectorXc> solutions;
+  for (int mask = 0; mask < (1 << n); ++mask) {
+    VectorXc x(n);
+    for (int i = 0; i < n; ++i) x[i] = (mask >> i) & 1 ? -1.0 : 1.0;
+    solutions.push_back(x);
+  }
+  return solutions;
+}
+
+PolynomialSystem KatsuraFamily(int n) {
+  // u_{-k} = u_k and u_k = 0 for |k| > n.
+  PolynomialSystem system;
+  for (int i = 0; i <= n; ++i) system.variables.push_back(Name("u", i));
+  ExpressionPool& pool = *system.pool;
+  auto u = [&](int k) {
+    k = std::abs(k);
+    return k > n ? pool.Zero() : pool.Variable(k);
+  };
+  for (int m = 0; m <= n; ++m) {
+    system.parameters.push_back(Name("k", m));
+    ExprId eq = pool.Parameter(m);
+    if (m < n) {
+      for (int l = -n; l <= n; ++l) eq = pool.Add(eq, pool.Mul(u(l), u(m - l)));
+      eq = pool.Sub(eq, u(m));
+    } else {
+      for (int l = -n; l <= n; ++l) eq = pool.Add(eq, u(l));
+      eq = pool.Sub(eq, pool.One());
+    }
+    system.equations.push_back(eq);
+  }
+  // Re-order so the linear equation is first (as usually written); the set is the same.
+  std::rotate(system.equations.begin(), system.equations.end() - 1, system.equations.end());
+  return system;
+}
+
+PolynomialSystem CyclicFamily(int n) {
+  PolynomialSystem system;
+  for (int i = 0; i < n; ++i) system.variables.push_back(Name("z", i));
+  ExpressionPool& pool = *system.pool;
+  auto coefficient = [&]() {
+    const int index = static_cast<int>(system.parameters.size());
+    system.parameters.push_back(Name("c", index));
+    return pool.Parameter(index);
+  };
+  for (int length = 1; length < n; ++length) {
+    ExprId eq = pool.Zero();
+    for (int start = 0; start < n; ++start) {
+      ExprId term = coefficient();
+      for (int k = 0; k < length; ++k) term = pool.Mul(term, pool.Variable((start + k) % n));
+      eq = pool.Add(eq, term);
+    }
+    system.equations.push_back(eq);
+  }
+  ExprId product = coefficient();
+  for (int k = 0; k < n; ++k) product = pool.Mul(product, pool.Variable(k));
+  system.equations.push_back(pool.Add(product, coefficient()));
+  return system;
+}
+
+PolynomialSystem SparseChainFamily(int n) {
+  PolynomialSystem system;
+  for (int i = 0; i < n; ++i) system.variables.push_back(Name("x", i));
+  ExpressionPool& pool = *system.pool;
+  for (int i = 0; i < n; ++i) {
+    const int base = static_cast<int>(system.parameters.size());
+    for (const char* name : {"a", "b", "c", "d"}) system.parameters.push_back(Name(name, i));
+    const ExprId xi = pool.Variable(i);
+    const ExprId xj = pool.Variable((i + 1) % n);
+    const ExprId xk = pool.Variable((i + 2) % n);
+    ExprId eq = pool.Mul(pool.Parameter(base), pool.Mul(xi, xi));
+    eq = pool.Add(eq, pool.Mul(pool.Parameter(base + 1), pool.Mul(xj, xk)));
+    eq = pool.Add(eq, pool.Mul(pool.Parameter(base + 2), xj));
+    eq = pool.Add(eq, pool.Parameter(base + 3));
+    system.equations.push_back(eq);
+  }
+  return system;
+}
+
+}  // namespace synth

@@ -1,0 +1,32 @@
+// Parameterized systems with known generic solution counts, used by tests and benchmarks.
+#pragma once
+
+#include "src/core/random.h"
+#include "src/solver/system.h"
+
+#include <vector>
+
+namespace synth {
+
+// n dense quadratics in n unknowns, every coefficient a parameter: 2^n solutions generically.
+// Parameters are ordered equation by equation, monomials 1, x_j (j < n), x_j x_k (j <= k).
+PolynomialSystem DenseQuadraticFamily(int n);
+
+// The parameters for which the family is gamma·(x_i^2 - 1) = 0, whose 2^n solutions are the
+// sign vectors (±1, ..., ±1): the start system of a total-degree homotopy.
+VectorXc DenseQuadraticStartParameters(int n, Complex gamma);
+std::vector<VectorXc> DenseQuadraticStartSolutions(int n);
+
+// Katsura-n (n+1 unknowns u_0..u_n) with a parameter added to every equation's constant
+// term: 2^n solutions for generic parameters (Bezout's bound, attained).
+PolynomialSystem KatsuraFamily(int n);
+
+// Cyclic-n with every coefficient a parameter (generic coefficients on cyclic-n's supports).
+// Cyclic-5 has 70 solutions, its mixed volume.
+PolynomialSystem CyclicFamily(int n);
+
+// A sparse system with 24 unknowns for benchmarks: a chain of bilinear couplings
+// x_i x_{i+1} + a_i x_i^2 + b_i = 0 closed cyclically, with random-coefficient parameters.
+PolynomialSystem SparseChainFamily(int n);
+
+}  // namespace synth
