@@ -1,0 +1,419 @@
+#include "src/solver/monodromy.h"
+
+#include "src/core/random.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+#include <memory>
+#include <sstream>
+#include <thread>
+
+namespace synth {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr MonodromyTermination kAllTerminations[] = {
+    MonodromyTermination::kNotRun,     MonodromyTermination::kStaleLoops,
+    MonodromyTermination::kTargetCount, MonodromyTermination::kStoppedByRule,
+    MonodromyTermination::kTimeLimit,  MonodromyTermination::kInterrupted,
+    MonodromyTermination::kMaxLoops,   MonodromyTermination::kFailed};
+
+}  // namespace
+
+std::string_view ToString(MonodromyTermination termination) {
+  switch (termination) {
+    case MonodromyTermination::kNotRun: return "not_run";
+    case MonodromyTermination::kStaleLoops: return "stale_loops";
+    case MonodromyTermination::kTargetCount: return "target_count";
+    case MonodromyTermination::kStoppedByRule: return "coverage";
+    case MonodromyTermination::kTimeLimit: return "time_limit";
+    case MonodromyTermination::kInterrupted: return "interrupted";
+    case MonodromyTermination::kMaxLoops: return "max_loops";
+    case MonodromyTermination::kFailed: return "failed";
+  }
+  return "unknown";
+}
+
+bool MonodromyTerminationFromString(std::string_view text, MonodromyTermination* termination) {
+  for (MonodromyTermination t : kAllTerminations) {
+    if (ToString(t) == text) {
+      *termination = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool MonodromyOptions::Validate(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
+  if (stale_loops < 1) return fail("stale_loops must be >= 1");
+  if (target_count < 0) return fail("target_count must be >= 0");
+  if (time_limit_seconds < 0) return fail("time_limit_seconds must be >= 0");
+  if (max_loops < 1) return fail("max_loops must be >= 1");
+  if (!(tolerance > 0 && tolerance < 1e-2)) return fail("tolerance must be in (0, 1e-2)");
+  if (!(max_condition > 1)) return fail("max_condition must be > 1");
+  if (!(loop_scale_floor >= 0)) return fail("loop_scale_floor must be >= 0");
+  if (!(callback_interval_seconds > 0)) return fail("callback_interval_seconds must be > 0");
+  std::string tracker_why;
+  if (!tracker.Validate(&tracker_why)) return fail("tracker." + tracker_why);
+  return true;
+}
+
+std::string MonodromySummary::BriefReport() const {
+  std::ostringstream out;
+  out << "monodromy: " << ToString(termination) << ", " << classes << " classes";
+  if (orbit_size > 1) out << " (" << points << " points, orbit size " << orbit_size << ")";
+  out << ", " << loops.size() << " loops, " << paths_tracked << " paths, " << path_failures
+      << " failures, " << wall_seconds << " s";
+  if (!message.empty()) out << "; " << message;
+  return out.str();
+}
+
+void TrackLoop(Tracker& tracker, const VectorXc& start, const VectorXc& base, const VectorXc& p1,
+               const VectorXc& p2, PathResult& result) {
+  int accepted = 0;
+  int rejected = 0;
+  tracker.Track(start, base, p1, result);
+  accepted += result.accepted_steps;
+  rejected += result.rejected_steps;
+  if (result.status == PathStatus::kSuccess) {
+    const VectorXc mid = result.x;
+    tracker.Track(mid, p1, p2, result);
+    accepted += result.accepted_steps;
+    rejected += result.rejected_steps;
+  }
+  if (result.status == PathStatus::kSuccess) {
+    const VectorXc mid = result.x;
+    tracker.Track(mid, p2, base, result);
+    accepted += result.accepted_steps;
+    rejected += result.rejected_steps;
+  }
+  result.accepted_steps = accepted;
+  result.rejected_steps = rejected;
+}
+
+MonodromySolver::MonodromySolver(const PolynomialSystem& system,
+                                 std::vector<SymmetryMap> symmetries, MonodromyOptions options)
+    : system_(system),
+      symmetries_(std::move(symmetries)),
+      options_(options),
+      evaluator_(system_) {
+  options_.tracker.max_condition = options_.max_condition;
+}
+
+MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
+  RandomStream rng(options_.seed, 1000 + static_cast<std::uint64_t>(loop_index));
+  const int m = static_cast<int>(base_.size());
+  const double rms = m > 0 ? base_.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
+  const double floor = std::max(options_.loop_scale_floor * rms, 1e-12);
+  Loop loop;
+  loop.p1.resize(m);
+  loop.p2.resize(m);
+  for (int i = 0; i < m; ++i) {
+    const double scale = std::max(std::abs(base_[i]), floor);
+    loop.p1[i] = scale * rng.ComplexNormal();
+    loop.p2[i] = scale * rng.ComplexNormal();
+  }
+  return loop;
+}
+
+MonodromyState MonodromySolver::State() const {
+  MonodromyState state;
+  state.base_parameters = base_;
+  if (solutions_) {
+    for (int c = 0; c < solutions_->num_classes(); ++c) {
+      state.representatives.push_back(solutions_->representative(c));
+    }
+  }
+  state.loops = loops_;
+  state.stale = stale_;
+  state.paths_tracked = paths_tracked_;
+  state.path_failures = path_failures_;
+  state.elapsed_seconds = elapsed_before_;
+  state.pending_loop = pending_loop_;
+  state.pending = pending_;
+  return state;
+}
+
+MonodromySummary MonodromySolver::Solve(const VectorXc& base_parameters,
+                                        const std::vector<VectorXc>& starts,
+                                        const MonodromyCallbacks& callbacks,
+                                        const std::atomic<bool>* interrupt) {
+  base_ = base_parameters;
+  solutions_.emplace(system_, symmetries_, options_.tolerance, options_.seed);
+  loops_.clear();
+  stale_ = 0;
+  paths_tracked_ = 0;
+  path_failures_ = 0;
+  elapsed_before_ = 0;
+  pending_loop_ = 0;
+  pending_.clear();
+  Tracker tracker(evaluator_, options_.tracker);
+  for (const VectorXc& start : starts) {
+    VectorXc x = start;
+    const RefineResult refined = tracker.Refine(x, base_, 1e-13, 10);
+    if (!refined.converged || !(refined.condition <= options_.max_condition)) continue;
+    if (solutions_->FindPoint(x) >= 0) continue;
+    solutions_->InsertClass(x, base_);
+  }
+  if (solutions_->num_classes() == 0) {
+    MonodromySummary summary;
+    summary.termination = MonodromyTermination::kFailed;
+    summary.message = "no start solution is a regular solution at the base parameters";
+    summary.seed = options_.seed;
+    return summary;
+  }
+  return Run(callbacks, interrupt);
+}
+
+MonodromySummary MonodromySolver::Resume(const MonodromyState& state,
+                                         const MonodromyCallbacks& callbacks,
+                                         const std::atomic<bool>* interrupt) {
+  base_ = state.base_parameters;
+  solutions_.emplace(system_, symmetries_, options_.tolerance, options_.seed);
+  for (const VectorXc& rep : state.representatives) {
+    if (solutions_->FindPoint(rep) < 0) solutions_->InsertClass(rep, base_);
+  }
+  loops_ = state.loops;
+  stale_ = state.stale;
+  paths_tracked_ = state.paths_tracked;
+  path_failures_ = state.path_failures;
+  elapsed_before_ = state.elapsed_seconds;
+  pending_loop_ = state.pending_loop;
+  pending_ = state.pending;
+  return Run(callbacks, interrupt);
+}
+
+MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
+                                      const std::atomic<bool>* interrupt) {
+  const auto t0 = Clock::now();
+  int threads = options_.threads > 0 ? options_.threads
+                                     : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::max(threads, 1);
+  std::vector<std::unique_ptr<Tracker>> trackers;
+  for (int t = 0; t < threads; ++t) {
+    trackers.push_back(std::make_unique<Tracker>(evaluator_, options_.tracker));
+  }
+  Tracker strict_tracker(evaluator_, options_.tracker.Stricter());
+
+  MonodromySummary summary;
+  summary.seed = options_.seed;
+  summary.threads = threads;
+  auto elapsed = [&]() { return elapsed_before_ + SecondsSince(t0); };
+  auto out_of_time = [&]() {
+    return options_.time_limit_seconds > 0 && elapsed() >= options_.time_limit_seconds;
+  };
+  auto interrupted = [&]() { return interrupt && interrupt->load(std::memory_order_relaxed); };
+  auto finish = [&](MonodromyTermination termination) {
+    summary.termination = termination;
+    summary.loops = loops_;
+    summary.classes = solutions_->num_classes();
+    summary.points = solutions_->num_points();
+    summary.orbit_size = solutions_->orbit_size();
+    summary.paths_tracked = paths_tracked_;
+    summary.path_failures = path_failures_;
+    summary.wall_seconds = elapsed();
+    return summary;
+  };
+  auto checkpoint = [&]() {
+    if (callbacks.on_checkpoint) {
+      MonodromyState state = State();
+      state.elapsed_seconds = elapsed();
+      callbacks.on_checkpoint(state);
+    }
+  };
+
+  while (true) {
+    if (options_.target_count > 0 && solutions_->num_points() >= options_.target_count) {
+      return finish(MonodromyTermination::kTargetCount);
+    }
+    if (stale_ >= options_.stale_loops) return finish(MonodromyTermination::kStaleLoops);
+    if (static_cast<int>(loops_.size()) >= options_.max_loops) {
+      return finish(MonodromyTermination::kMaxLoops);
+    }
+    if (interrupted()) {
+      checkpoint();
+      return finish(MonodromyTermination::kInterrupted);
+    }
+    if (out_of_time()) {
+      checkpoint();
+      return finish(MonodromyTermination::kTimeLimit);
+    }
+
+    const int loop_index = static_cast<int>(loops_.size()) + 1;
+    const auto loop_t0 = Clock::now();
+    const Loop loop = MakeLoop(loop_index);
+    const int num_starts = solutions_->num_classes();
+    std::vector<VectorXc> starts;
+    starts.reserve(static_cast<std::size_t>(num_starts));
+    for (int c = 0; c < num_starts; ++c) starts.push_back(solutions_->representative(c));
+
+    std::vector<PathResult> results(static_cast<std::size_t>(num_starts));
+    std::unique_ptr<std::atomic<char>[]> done(new std::atomic<char>[static_cast<std::size_t>(num_starts)]);
+    for (int i = 0; i < num_starts; ++i) done[static_cast<std::size_t>(i)].store(0);
+    std::int64_t already_done = 0;
+    if (pending_loop_ == loop_index) {
+      for (const PendingPath& path : pending_) {
+        if (path.start < 0 || path.start >= num_starts) continue;
+        PathResult& r = results[static_cast<std::size_t>(path.start)];
+        r.status = path.status;
+        r.x = path.x;
+        r.accepted_steps = path.accepted_steps;
+        r.rejected_steps = path.rejected_steps;
+        done[static_cast<std::size_t>(path.start)].store(1);
+        ++already_done;
+      }
+    }
+    pending_loop_ = 0;
+    pending_.clear();
+
+    std::atomic<int> next{0};
+    std::atomic<std::int64_t> completed{already_done};
+    std::atomic<std::int64_t> failed_so_far{0};
+    std::atomic<bool> stop_workers{false};
+    auto worker = [&](int t) {
+      Tracker& tracker = *trackers[static_cast<std::size_t>(t)];
+      while (!stop_workers.load(std::memory_order_relaxed)) {
+        const int i = next.fetch_add(1);
+        if (i >= num_starts) break;
+        if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
+        PathResult& r = results[static_cast<std::size_t>(i)];
+        TrackLoop(tracker, starts[static_cast<std::size_t>(i)], base_, loop.p1, loop.p2, r);
+        if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
+        done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
+        completed.fetch_add(1);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
+    auto last_callback = Clock::now();
+    bool aborted = false;
+    while (completed.load() < num_starts) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      if (!aborted && (interrupted() || out_of_time())) {
+        stop_workers.store(true);
+        aborted = true;
+      }
+      if (SecondsSince(last_callback) >= options_.callback_interval_seconds) {
+        last_callback = Clock::now();
+        if (callbacks.on_progress) {
+          PassProgress progress;
+          progress.loop = loop_index;
+          progress.paths_done = completed.load();
+          progress.paths_total = num_starts;
+          progress.failures = failed_so_far.load();
+          progress.known = solutions_->num_classes();
+          progress.seconds_in_pass = SecondsSince(loop_t0);
+          callbacks.on_progress(progress);
+        }
+        if (callbacks.on_checkpoint && !aborted) {
+          // Completed paths of this pass are saved so that a resumed run repeats none of them.
+          pending_loop_ = loop_index;
+          pending_.clear();
+          for (int i = 0; i < num_starts; ++i) {
+            if (!done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
+            const PathResult& r = results[static_cast<std::size_t>(i)];
+            pending_.push_back({i, r.status, r.x, r.accepted_steps, r.rejected_steps});
+          }
+          checkpoint();
+          pending_loop_ = 0;
+          pending_.clear();
+        }
+      }
+      if (aborted) break;
+    }
+    for (std::thread& th : pool) th.join();
+    if (aborted) {
+      pending_loop_ = loop_index;
+      pending_.clear();
+      for (int i = 0; i < num_starts; ++i) {
+        if (!done[static_cast<std::size_t>(i)].load()) continue;
+        const PathResult& r = results[static_cast<std::size_t>(i)];
+        pending_.push_back({i, r.status, r.x, r.accepted_steps, r.rejected_steps});
+      }
+      checkpoint();
+      return finish(interrupted() ? MonodromyTermination::kInterrupted
+                                  : MonodromyTermination::kTimeLimit);
+    }
+
+    // Merge in start order (deterministic).
+    LoopRecord record;
+    record.loop = loop_index;
+    record.started = num_starts;
+    std::vector<int> end_class(static_cast<std::size_t>(num_starts), -1);
+    auto classify = [&](int i) {
+      const PathResult& r = results[static_cast<std::size_t>(i)];
+      if (r.status != PathStatus::kSuccess) return -1;
+      const int c = solutions_->FindClass(r.x);
+      return c >= 0 ? c : solutions_->InsertClass(r.x, base_);
+    };
+    for (int i = 0; i < num_starts; ++i) end_class[static_cast<std::size_t>(i)] = classify(i);
+    std::int64_t extra_paths = 0;
+    for (int round = 0; round < 2; ++round) {
+      std::map<int, std::vector<int>> by_class;
+      for (int i = 0; i < num_starts; ++i) {
+        if (end_class[static_cast<std::size_t>(i)] >= 0) {
+          by_class[end_class[static_cast<std::size_t>(i)]].push_back(i);
+        }
+      }
+      std::vector<int> colliding;
+      for (const auto& [cls, members] : by_class) {
+        if (members.size() > 1) colliding.insert(colliding.end(), members.begin(), members.end());
+      }
+      if (colliding.empty()) break;
+      std::sort(colliding.begin(), colliding.end());
+      if (round == 0) {
+        record.jumps = static_cast<std::int64_t>(colliding.size());
+        for (int i : colliding) {
+          TrackLoop(strict_tracker, starts[static_cast<std::size_t>(i)], base_, loop.p1, loop.p2,
+                    results[static_cast<std::size_t>(i)]);
+          ++extra_paths;
+          end_class[static_cast<std::size_t>(i)] = classify(i);
+        }
+      } else {
+        // Still colliding after re-tracking: keep the first start of each class.
+        for (const auto& [cls, members] : by_class) {
+          for (std::size_t k = 1; k < members.size(); ++k) {
+            end_class[static_cast<std::size_t>(members[k])] = -1;
+          }
+        }
+      }
+    }
+    std::vector<char> seen(static_cast<std::size_t>(solutions_->num_classes()), 0);
+    for (int i = 0; i < num_starts; ++i) {
+      const int c = end_class[static_cast<std::size_t>(i)];
+      if (c < 0) {
+        ++record.failed;
+        continue;
+      }
+      if (seen[static_cast<std::size_t>(c)]) continue;
+      seen[static_cast<std::size_t>(c)] = 1;
+      ++record.ended;
+      if (c < num_starts) ++record.recaptured;
+    }
+    record.known_after = solutions_->num_classes();
+    record.new_classes = record.known_after - num_starts;
+    record.seconds = SecondsSince(loop_t0);
+    loops_.push_back(record);
+    stale_ = record.new_classes == 0 ? stale_ + 1 : 0;
+    paths_tracked_ += num_starts + extra_paths;
+    path_failures_ += record.failed;
+    checkpoint();
+    if (callbacks.on_loop && !callbacks.on_loop(record, *solutions_)) {
+      return finish(MonodromyTermination::kStoppedByRule);
+    }
+  }
+}
+
+}  // namespace synth

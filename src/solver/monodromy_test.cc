@@ -1,0 +1,163 @@
+#include "src/solver/monodromy.h"
+
+#include "src/core/random.h"
+#include "src/solver/start_pair.h"
+#include "src/solver/test_systems.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+namespace synth {
+namespace {
+
+struct SolveRun {
+  MonodromySummary summary;
+  std::vector<VectorXc> points;
+  double worst_residual = 0;
+};
+
+SolveRun SolveFromAutomaticStart(const PolynomialSystem& system, std::uint64_t seed, int threads,
+                            std::vector<SymmetryMap> symmetries = {}) {
+  const Evaluator evaluator(system);
+  RandomStream rng(seed, 99);
+  StartPair pair;
+  std::string why;
+  EXPECT_TRUE(MakeAffineStartPair(system, evaluator, rng, &pair, &why)) << why;
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = threads;
+  MonodromySolver solver(system, std::move(symmetries), options);
+  SolveRun run;
+  run.summary = solver.Solve(pair.p, {pair.x}, {});
+  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
+  VectorXc f(system.num_equations());
+  for (int i = 0; i < solver.solutions().num_points(); ++i) {
+    run.points.push_back(solver.solutions().point(i));
+    evaluator.Evaluate(run.points.back().data(), pair.p.data(), f.data(), ws);
+    run.worst_residual = std::max(run.worst_residual, f.cwiseAbs().maxCoeff());
+  }
+  return run;
+}
+
+TEST(Monodromy, FindsAllSolutionsOfDenseQuadratics) {
+  for (int n : {6, 8}) {
+    for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+      const SolveRun run = SolveFromAutomaticStart(DenseQuadraticFamily(n), seed, 2);
+      EXPECT_EQ(run.summary.points, 1 << n) << "n=" << n << " seed=" << seed;
+      EXPECT_EQ(run.summary.termination, MonodromyTermination::kStaleLoops);
+      EXPECT_LT(run.worst_residual, 1e-10);
+    }
+  }
+}
+
+TEST(Monodromy, FindsAllSixtyFourSolutionsOfParameterizedKatsuraSix) {
+  const SolveRun run = SolveFromAutomaticStart(KatsuraFamily(6), 3, 2);
+  EXPECT_EQ(run.summary.points, 64);
+  EXPECT_LT(run.worst_residual, 1e-10);
+}
+
+TEST(Monodromy, FindsTheMixedVolumeOfCyclicFive) {
+  const SolveRun run = SolveFromAutomaticStart(CyclicFamily(5), 2, 2);
+  EXPECT_EQ(run.summary.points, 70);
+  EXPECT_LT(run.worst_residual, 1e-10);
+}
+
+std::vector<VectorXc> Sorted(std::vector<VectorXc> points) {
+  std::sort(points.begin(), points.end(), [](const VectorXc& a, const VectorXc& b) {
+    for (int i = 0; i < a.size(); ++i) {
+      if (a[i].real() != b[i].real()) return a[i].real() < b[i].real();
+      if (a[i].imag() != b[i].imag()) return a[i].imag() < b[i].imag();
+    }
+    return false;
+  });
+  return points;
+}
+
+TEST(Monodromy, ResultsDependOnTheSeedAloneNotOnThreads) {
+  const SolveRun one = SolveFromAutomaticStart(DenseQuadraticFamily(6), 4, 1);
+  const SolveRun two = SolveFromAutomaticStart(DenseQuadraticFamily(6), 4, 2);
+  ASSERT_EQ(one.summary.loops.size(), two.summary.loops.size());
+  for (std::size_t k = 0; k < one.summary.loops.size(); ++k) {
+    EXPECT_EQ(one.summary.loops[k].started, two.summary.loops[k].started);
+    EXPECT_EQ(one.summary.loops[k].ended, two.summary.loops[k].ended);
+    EXPECT_EQ(one.summary.loops[k].recaptured, two.summary.loops[k].recaptured);
+  }
+  EXPECT_EQ(Sorted(one.points), Sorted(two.points));
+}
+
+TEST(Monodromy, WorksModuloASymmetry) {
+  // x_i -> -x_i is a symmetry of the dense quadratic family with all linear terms zero; use
+  // a system with only even monomials: x_i^2 and x_j x_k and constants, parameterized.
+  PolynomialSystem system;
+  const int n = 4;
+  for (int i = 0; i < n; ++i) system.variables.push_back("x" + std::to_string(i));
+  ExpressionPool& pool = *system.pool;
+  for (int i = 0; i < n; ++i) {
+    ExprId eq = pool.Zero();
+    auto add_term = [&](ExprId monomial) {
+      const int index = static_cast<int>(system.parameters.size());
+      system.parameters.push_back("c" + std::to_string(index));
+      eq = pool.Add(eq, pool.Mul(pool.Parameter(index), monomial));
+    };
+    add_term(pool.One());
+    for (int j = 0; j < n; ++j) {
+      for (int k = j; k < n; ++k) add_term(pool.Mul(pool.Variable(j), pool.Variable(k)));
+    }
+    system.equations.push_back(eq);
+  }
+  SymmetryMap negate;
+  for (int i = 0; i < n; ++i) negate.images.push_back(pool.Neg(pool.Variable(i)));
+  const SolveRun run = SolveFromAutomaticStart(system, 5, 2, {negate});
+  EXPECT_EQ(run.summary.points, 16);
+  EXPECT_EQ(run.summary.classes, 8);
+  EXPECT_EQ(run.summary.orbit_size, 2);
+  for (const LoopRecord& loop : run.summary.loops) EXPECT_LE(loop.started, 8);
+}
+
+TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const Evaluator evaluator(system);
+  RandomStream rng(7, 99);
+  StartPair pair;
+  ASSERT_TRUE(MakeAffineStartPair(system, evaluator, rng, &pair, nullptr));
+  MonodromyOptions options;
+  options.seed = 7;
+  options.threads = 2;
+  MonodromySolver full(system, {}, options);
+  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
+
+  // Stop after three loops, then resume from the state saved at that point.
+  MonodromySolver first(system, {}, options);
+  MonodromyState saved;
+  MonodromyCallbacks callbacks;
+  callbacks.on_checkpoint = [&saved](const MonodromyState& s) { saved = s; };
+  callbacks.on_loop = [](const LoopRecord& record, const SolutionSet&) { return record.loop < 3; };
+  first.Solve(pair.p, {pair.x}, callbacks);
+  ASSERT_EQ(saved.loops.size(), 3u);
+  MonodromySolver second(system, {}, options);
+  const MonodromySummary resumed = second.Resume(saved, {});
+  ASSERT_EQ(resumed.loops.size(), full_summary.loops.size());
+  for (std::size_t k = 0; k < resumed.loops.size(); ++k) {
+    EXPECT_EQ(resumed.loops[k].started, full_summary.loops[k].started);
+    EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured);
+  }
+  EXPECT_EQ(resumed.points, 64);
+}
+
+TEST(StartPair, RefusesSystemsNotAffineInTheParameters) {
+  PolynomialSystem system;
+  system.variables = {"x"};
+  system.parameters = {"a"};
+  system.equations = {*ParseExpression("x^2 - a^2", system.variables, system.parameters,
+                                       *system.pool)};
+  const Evaluator evaluator(system);
+  RandomStream rng(1, 1);
+  StartPair pair;
+  std::string why;
+  EXPECT_FALSE(MakeAffineStartPair(system, evaluator, rng, &pair, &why));
+  EXPECT_NE(why.find("affine"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace synth

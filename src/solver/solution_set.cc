@@ -1,0 +1,93 @@
+#include "src/solver/solution_set.h"
+
+#include "src/core/random.h"
+
+#include <algorithm>
+#include <deque>
+
+namespace synth {
+
+SolutionSet::SolutionSet(const PolynomialSystem& system,
+                         const std::vector<SymmetryMap>& symmetries, double tolerance,
+                         std::uint64_t seed)
+    : n_(system.num_variables()), tolerance_(tolerance) {
+  RandomStream rng(seed, 0x5e7);
+  direction_.resize(n_);
+  for (int i = 0; i < n_; ++i) {
+    direction_[i] = Complex(rng.StandardNormal(), rng.StandardNormal());
+    direction_l1_ += std::abs(direction_[i].real()) + std::abs(direction_[i].imag());
+  }
+  for (const SymmetryMap& map : symmetries) {
+    maps_.push_back(Program::Compile(*system.pool, map.images, system.num_variables(),
+                                     system.num_parameters()));
+  }
+}
+
+double SolutionSet::Key(const VectorXc& x) const {
+  // Re(Σ c_i x_i) with c of independent real/imaginary parts: |Key(x) − Key(y)| is at most
+  // Σ (|Re c_i| + |Im c_i|)·‖x − y‖∞.
+  double key = 0;
+  for (int i = 0; i < n_; ++i) {
+    key += direction_[i].real() * x[i].real() - direction_[i].imag() * x[i].imag();
+  }
+  return key;
+}
+
+int SolutionSet::FindPoint(const VectorXc& x) const {
+  const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
+  const double radius = tolerance_ * scale;
+  const double key = Key(x);
+  const double key_radius = radius * direction_l1_;
+  for (auto it = index_.lower_bound(key - key_radius);
+       it != index_.end() && it->first <= key + key_radius; ++it) {
+    const VectorXc& y = points_[static_cast<std::size_t>(it->second)];
+    if ((x - y).cwiseAbs().maxCoeff() <= radius) return it->second;
+  }
+  return -1;
+}
+
+int SolutionSet::FindClass(const VectorXc& x) const {
+  const int point = FindPoint(x);
+  return point < 0 ? -1 : class_of(point);
+}
+
+void SolutionSet::AddPoint(const VectorXc& x, int cls) {
+  const int id = static_cast<int>(points_.size());
+  points_.push_back(x);
+  class_of_.push_back(cls);
+  classes_[static_cast<std::size_t>(cls)].push_back(id);
+  index_.emplace(Key(x), id);
+}
+
+int SolutionSet::InsertClass(const VectorXc& x, const VectorXc& p) {
+  const int cls = static_cast<int>(classes_.size());
+  classes_.emplace_back();
+  AddPoint(x, cls);
+  if (!maps_.empty()) {
+    // Breadth-first closure of the orbit under the generators.
+    std::vector<Complex> registers;
+    VectorXc image(n_);
+    std::deque<int> queue = {static_cast<int>(points_.size()) - 1};
+    while (!queue.empty()) {
+      const int source = queue.front();
+      queue.pop_front();
+      for (const Program& map : maps_) {
+        registers.assign(static_cast<std::size_t>(map.num_registers()), Complex(0.0));
+        map.InitializeRegisters(std::span<Complex>(registers));
+        const VectorXc from = points_[static_cast<std::size_t>(source)];
+        map.Run(from.data(), p.data(), registers.data());
+        const auto out = map.output_registers();
+        for (int i = 0; i < n_; ++i) image[i] = registers[static_cast<std::size_t>(out[static_cast<std::size_t>(i)])];
+        if (!image.allFinite()) continue;
+        if (FindPoint(image) >= 0) continue;
+        AddPoint(image, cls);
+        queue.push_back(static_cast<int>(points_.size()) - 1);
+        if (classes_[static_cast<std::size_t>(cls)].size() > 10000) break;  // runaway guard
+      }
+    }
+  }
+  orbit_size_ = std::max(orbit_size_, static_cast<int>(classes_[static_cast<std::size_t>(cls)].size()));
+  return cls;
+}
+
+}  // namespace synth

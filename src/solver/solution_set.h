@@ -1,0 +1,58 @@
+// Solutions of F(x; p*) = 0 found so far, grouped into classes (orbits under the declared
+// group actions). Lookups use a spatial index: points are keyed by a random real projection
+// and kept in an ordered map, so finding whether a point is known costs O(log N) plus the few
+// candidates whose key lies within the search radius (never O(N) comparisons).
+// Two points are the same when ‖x − y‖∞ ≤ tolerance·max(1, ‖x‖∞).
+#pragma once
+
+#include "src/core/types.h"
+#include "src/solver/program.h"
+#include "src/solver/system.h"
+
+#include <map>
+#include <vector>
+
+namespace synth {
+
+class SolutionSet {
+ public:
+  // `symmetries` are compiled for fast orbit construction; they may be empty.
+  SolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+              double tolerance, std::uint64_t seed);
+
+  // Index of the point equal to x, or -1.
+  int FindPoint(const VectorXc& x) const;
+  // Class of the point equal to x, or -1.
+  int FindClass(const VectorXc& x) const;
+
+  // Inserts x and its whole orbit at parameters p as a new class (x becomes its
+  // representative) and returns the class index. x must not be known yet.
+  int InsertClass(const VectorXc& x, const VectorXc& p);
+
+  int num_classes() const { return static_cast<int>(classes_.size()); }
+  int num_points() const { return static_cast<int>(points_.size()); }
+  const VectorXc& point(int i) const { return points_[static_cast<std::size_t>(i)]; }
+  int class_of(int point) const { return class_of_[static_cast<std::size_t>(point)]; }
+  const std::vector<int>& class_points(int c) const { return classes_[static_cast<std::size_t>(c)]; }
+  const VectorXc& representative(int c) const { return point(class_points(c).front()); }
+  // Size of the largest orbit (the generic orbit size).
+  int orbit_size() const { return orbit_size_; }
+  double tolerance() const { return tolerance_; }
+
+ private:
+  double Key(const VectorXc& x) const;
+  void AddPoint(const VectorXc& x, int cls);
+
+  int n_;
+  double tolerance_;
+  VectorXc direction_;
+  double direction_l1_ = 0;
+  std::vector<Program> maps_;
+  std::vector<VectorXc> points_;
+  std::vector<int> class_of_;
+  std::vector<std::vector<int>> classes_;
+  std::multimap<double, int> index_;
+  int orbit_size_ = 1;
+};
+
+}  // namespace synth
