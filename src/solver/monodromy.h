@@ -154,6 +154,7 @@ class MonodromySolver {
   const SolutionSet& solutions() const { return *solutions_; }
   const VectorXc& base_parameters() const { return base_; }
   const Evaluator& evaluator() const { return evaluator_; }
+  const PolynomialSystem& system() const { return system_; }
   MonodromyState State() const;
 
  private:

@@ -1,0 +1,14 @@
+synth_add_library(NAME cli_commands
+  SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc estimate_command.cc
+  DEPS synth_io synth_estimate synth_solver)
+if(CLI11_FOUND)
+  target_link_libraries(synth_cli_commands PUBLIC CLI11::CLI11)
+else()
+  target_include_directories(synth_cli_commands PUBLIC ${CLI11_INCLUDE_DIR})
+endif()
+
+add_executable(synth main.cc)
+target_link_libraries(synth PRIVATE synth_cli_commands)
+target_compile_definitions(synth PRIVATE SYNTH_VERSION="${PROJECT_VERSION}")
+# The executable lives at build/synth.
+set_target_properties(synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

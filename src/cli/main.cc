@@ -1,0 +1,32 @@
+// The synth executable: parses the command line and dispatches to a subcommand.
+#include "src/cli/commands.h"
+#include "src/cli/run_support.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#ifndef SYNTH_VERSION
+#define SYNTH_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+  CLI::App app{"synth: planar linkage synthesis by monodromy, with live estimates of the "
+               "solution count"};
+  app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
+  app.require_subcommand(1);
+  std::vector<synth::cli::Command> commands = {
+      synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
+      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : synth::cli::kExitBadInput;
+  }
+  for (const synth::cli::Command& command : commands) {
+    const int code = command();
+    if (code >= 0) return code;
+  }
+  return synth::cli::kExitBadInput;
+}

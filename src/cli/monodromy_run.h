@@ -1,0 +1,60 @@
+// Running monodromy from a command: options from flags, live progress, checkpoints, SIGINT,
+// and the files every monodromy command writes (solutions.csv, parameters.csv, loops.csv,
+// estimates.svg, summary.json, run.json, checkpoint).
+#pragma once
+
+#include "src/estimate/capture_recapture.h"
+#include "src/solver/monodromy.h"
+#include "src/solver/system.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace synth::cli {
+
+struct MonodromyFlags {
+  std::uint64_t seed = 1;
+  int threads = 0;
+  int stale_loops = 5;
+  std::int64_t target_count = 0;
+  double coverage = 0;
+  double time_limit = 0;
+  int window = 3;
+  bool quiet = false;
+
+  void AddTo(CLI::App& app);
+  nlohmann::json ToJson() const;
+  static MonodromyFlags FromJson(const nlohmann::json& json);
+  MonodromyOptions ToOptions() const;
+};
+
+struct MonodromyRunResult {
+  MonodromySummary summary;
+  std::vector<LoopEstimates> estimates;
+};
+
+// Runs the solver from (base, starts), or resumes from `resume` when it is not null, writing
+// the checkpoint in `directory` and reporting progress on stderr.
+MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& flags,
+                                const std::string& directory, const VectorXc& base,
+                                const std::vector<VectorXc>& starts,
+                                const MonodromyState* resume);
+
+// Writes solutions.csv, parameters.csv, loops.csv, estimates.svg and returns the summary JSON
+// (the caller adds its own fields and writes it with WriteSummary).
+nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
+                                     const MonodromySolver& solver,
+                                     const MonodromyRunResult& result, const MonodromyFlags& flags);
+bool WriteSummary(const std::string& directory, const nlohmann::json& summary);
+
+// Exit code for a finished run: 130 when interrupted, 1 when it failed, else 0.
+int ExitCodeFor(const MonodromySummary& summary);
+
+inline constexpr const char* kCheckpointFile = "checkpoint.txt";
+std::string CheckpointFingerprint(const PolynomialSystem& system, std::uint64_t seed);
+
+}  // namespace synth::cli

@@ -1,0 +1,63 @@
+// Shared pieces of the synth commands: output directories, progress reporting, the summary
+// JSON and the SIGINT flag. Only the CLI prints; algorithms report through callbacks.
+#pragma once
+
+#include "src/core/error.h"
+#include "src/estimate/capture_recapture.h"
+#include "src/solver/monodromy.h"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <string>
+
+namespace synth::cli {
+
+// Exit codes (STYLE.md rule 9).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRuntimeFailure = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitNotCertified = 3;
+inline constexpr int kExitInterrupted = 130;
+
+// The flag raised by SIGINT. Signal handlers can only reach static storage, so this one
+// process-wide flag is the exception to "no global state"; it is installed by
+// InstallInterruptHandler and read by the running command.
+std::atomic<bool>& InterruptFlag();
+void InstallInterruptHandler();
+
+// Prints every error as "file:line:col: key: message" on stderr.
+void PrintErrors(const ErrorList& errors);
+
+// synth-out/<stem of input> unless `out` is given. Creates the directory; refuses an existing
+// one unless `force`. Returns false (after printing why) on failure.
+bool PrepareOutputDirectory(const std::string& input_path, const std::string& out, bool force,
+                            std::string* directory);
+
+// Writes `contents` to dir/name atomically; prints and returns false on failure.
+bool WriteOutput(const std::string& directory, const std::string& name, std::string_view contents);
+
+// JSON number, or null when not finite (JSON has no infinity).
+nlohmann::json JsonNumber(double value);
+nlohmann::json EstimateJson(const Estimate& estimate);
+
+// Live progress: one updating line on a terminal, one plain line per loop otherwise.
+class ProgressReporter {
+ public:
+  explicit ProgressReporter(bool quiet);
+  void OnPass(const PassProgress& progress);
+  void OnLoop(const LoopRecord& record, const LoopEstimates& estimates, int orbit_size);
+  void Finish();
+
+ private:
+  bool quiet_;
+  bool terminal_;
+  bool line_open_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::int64_t paths_before_pass_ = 0;
+  std::int64_t total_paths_ = 0;
+  std::int64_t failures_ = 0;
+};
+
+}  // namespace synth::cli

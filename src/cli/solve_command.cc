@@ -1,0 +1,171 @@
+// synth solve SYSTEM.yaml: monodromy from a start pair (given, or built automatically for
+// systems affine in the parameters), with live estimates, checkpoints and resume.
+#include "src/cli/commands.h"
+#include "src/cli/monodromy_run.h"
+#include "src/cli/run_support.h"
+#include "src/io/checkpoint.h"
+#include "src/io/file_util.h"
+#include "src/io/system_file.h"
+#include "src/solver/start_pair.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace synth::cli {
+namespace {
+
+struct SolveArgs {
+  std::string system_path;
+  std::string out;
+  bool force = false;
+  MonodromyFlags flags;
+};
+
+// Finishes a run (fresh or resumed): outputs, summary, message, exit code.
+int FinishSolve(const std::string& dir, const SystemFile& file, MonodromySolver& solver,
+                const MonodromyRunResult& result, const MonodromyFlags& flags) {
+  nlohmann::json summary = WriteMonodromyOutputs(dir, file.system, solver, result, flags);
+  summary["system"] = "system.yaml";
+  WriteSummary(dir, summary);
+  std::fprintf(stderr, "%s\noutput in %s\n", result.summary.BriefReport().c_str(), dir.c_str());
+  if (result.summary.termination == MonodromyTermination::kInterrupted) {
+    std::fprintf(stderr, "interrupted: continue with  synth resume %s\n", dir.c_str());
+  }
+  return ExitCodeFor(result.summary);
+}
+
+int RunSolve(SolveArgs& args) {
+  Expected<SystemFile> file = ReadSystemFile(args.system_path);
+  if (!file) {
+    PrintErrors(file.error());
+    return kExitBadInput;
+  }
+  std::string why;
+  MonodromyOptions options = args.flags.ToOptions();
+  if (!options.Validate(&why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return kExitBadInput;
+  }
+  const PolynomialSystem& system = file->system;
+  if (system.num_parameters() == 0) {
+    std::fprintf(stderr, "%s: parameters: monodromy needs at least one parameter\n",
+                 args.system_path.c_str());
+    return kExitBadInput;
+  }
+  VectorXc base;
+  std::vector<VectorXc> starts;
+  if (file->start_parameters && !file->start_solutions.empty()) {
+    base = *file->start_parameters;
+    starts = file->start_solutions;
+  } else if (file->start_parameters || !file->start_solutions.empty()) {
+    std::fprintf(stderr,
+                 "%s: give both start_parameters and start_solutions, or neither (synth then "
+                 "builds a start pair for systems affine in the parameters)\n",
+                 args.system_path.c_str());
+    return kExitBadInput;
+  } else {
+    const Evaluator evaluator(system);
+    RandomStream rng(args.flags.seed, 7);
+    StartPair pair;
+    if (!MakeAffineStartPair(system, evaluator, rng, &pair, &why)) {
+      std::fprintf(stderr, "%s: %s\n", args.system_path.c_str(), why.c_str());
+      return kExitBadInput;
+    }
+    base = pair.p;
+    starts = {pair.x};
+  }
+  std::string dir;
+  if (!PrepareOutputDirectory(args.system_path, args.out, args.force, &dir)) return kExitBadInput;
+  // The run directory is self-contained: system.yaml and run.json are what resume rereads.
+  SystemFile stored = *file;
+  stored.start_parameters = base;
+  stored.start_solutions = starts;
+  stored.target_parameters.reset();
+  WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
+  nlohmann::json run = {{"command", "solve"}, {"flags", args.flags.ToJson()}};
+  WriteOutput(dir, "run.json", run.dump(2) + "\n");
+  std::filesystem::remove(std::filesystem::path(dir) / kCheckpointFile);
+
+  MonodromySolver solver(system, file->symmetries, options);
+  const MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, base, starts, nullptr);
+  return FinishSolve(dir, *file, solver, result, args.flags);
+}
+
+struct ResumeArgs {
+  std::string directory;
+  int threads = -1;
+  bool quiet = false;
+};
+
+int RunResume(const ResumeArgs& args) {
+  namespace fs = std::filesystem;
+  const std::string dir = args.directory;
+  const std::string run_path = (fs::path(dir) / "run.json").string();
+  Expected<std::string> run_text = ReadTextFile(run_path);
+  if (!run_text) {
+    PrintErrors(run_text.error());
+    return kExitBadInput;
+  }
+  nlohmann::json run = nlohmann::json::parse(*run_text, nullptr, false);
+  if (run.is_discarded() || !run.contains("command") || !run.contains("flags")) {
+    std::fprintf(stderr, "%s: not a synth run description\n", run_path.c_str());
+    return kExitBadInput;
+  }
+  if (run["command"] != "solve") {
+    std::fprintf(stderr, "%s: resume of '%s' runs is not supported by this build\n",
+                 run_path.c_str(), run["command"].get<std::string>().c_str());
+    return kExitBadInput;
+  }
+  MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
+  if (args.threads >= 0) flags.threads = args.threads;
+  flags.quiet = args.quiet;
+  Expected<SystemFile> file = ReadSystemFile((fs::path(dir) / "system.yaml").string());
+  if (!file) {
+    PrintErrors(file.error());
+    return kExitBadInput;
+  }
+  const std::string checkpoint_path = (fs::path(dir) / kCheckpointFile).string();
+  std::string fingerprint;
+  Expected<MonodromyState> state = ReadCheckpoint(checkpoint_path, &fingerprint);
+  if (!state) {
+    PrintErrors(state.error());
+    return kExitBadInput;
+  }
+  if (fingerprint != CheckpointFingerprint(file->system, flags.seed)) {
+    std::fprintf(stderr, "%s: checkpoint does not belong to this run (%s)\n",
+                 checkpoint_path.c_str(), fingerprint.c_str());
+    return kExitBadInput;
+  }
+  MonodromySolver solver(file->system, file->symmetries, flags.ToOptions());
+  std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", dir.c_str(),
+               state->representatives.size(), state->loops.size());
+  const MonodromyRunResult result =
+      RunMonodromy(solver, flags, dir, state->base_parameters, {}, &*state);
+  return FinishSolve(dir, *file, solver, result, flags);
+}
+
+}  // namespace
+
+Command RegisterSolve(CLI::App& app) {
+  auto args = std::make_shared<SolveArgs>();
+  CLI::App* sub = app.add_subcommand("solve", "Find all solutions of a parameterized system by monodromy");
+  sub->add_option("SYSTEM.yaml", args->system_path, "System file")->required();
+  sub->add_option("--out", args->out, "Output directory (default synth-out/<input name>)");
+  sub->add_flag("--force", args->force, "Overwrite an existing output directory");
+  args->flags.AddTo(*sub);
+  return [args, sub]() { return sub->parsed() ? RunSolve(*args) : -1; };
+}
+
+Command RegisterResume(CLI::App& app) {
+  auto args = std::make_shared<ResumeArgs>();
+  CLI::App* sub = app.add_subcommand("resume", "Continue an interrupted or killed run");
+  sub->add_option("DIR", args->directory, "Output directory of the run")->required();
+  sub->add_option("--threads", args->threads, "Worker threads (default: as the run was started)");
+  sub->add_flag("--quiet", args->quiet, "No progress output");
+  return [args, sub]() { return sub->parsed() ? RunResume(*args) : -1; };
+}
+
+}  // namespace synth::cli
