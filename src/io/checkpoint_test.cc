@@ -183,7 +183,7 @@ TEST(Checkpoint, RoundTripsAnEmptyState) {
 
 TEST(Checkpoint, RoundTripsAnyFingerprint) {
   const MonodromyState state = MakeState(2, 2);
-  for (const std::string fingerprint :
+  for (const std::string& fingerprint :
        {std::string(), std::string("plain"), std::string("  spaces  around "),
         std::string("back\\slash \\n not a newline"), std::string("two\nlines\r\nand CR"),
         std::string("trailing backslash\\"), std::string("sha256:0123456789abcdef")}) {

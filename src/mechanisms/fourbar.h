@@ -49,6 +49,7 @@
 
 #include "src/core/random.h"
 #include "src/core/types.h"
+#include "src/solver/start_pair.h"  // StartPair {x, p}
 #include "src/solver/system.h"
 
 #include <Eigen/Core>
@@ -92,12 +93,8 @@ FourBarProblem BuildFourBarProblem(FourBarVariant variant);
 VectorXc FourBarParameters(FourBarVariant variant, const std::vector<Eigen::Vector2d>& points,
                            const std::vector<Eigen::Vector2d>& pivots = {});
 
-struct StartPair {
-  VectorXc x;  // a nonsingular solution of F(x; p) = 0
-  VectorXc p;  // the parameters it solves
-};
-
-// The explicit start pair of FORMULATIONS.md §1.5: x, x̄, a, ā, y, ȳ, b, b̄ complex normal;
+// The explicit start pair (StartPair of src/solver/start_pair.h: x solves F(x; p) = 0 and
+// ∂F/∂x is nonsingular there) of FORMULATIONS.md §1.5: x, x̄, a, ā, y, ȳ, b, b̄ complex normal;
 // θ_j = exp(i·u_j + 0.3·w_j) (u_j uniform on [0, 2π), w_j complex normal), θ̄_j = 1/θ_j;
 // f_j − g_j is linear in (δ_j, δ̄_j) and gives δ̄_j = α δ_j + β, which turns f_j into a
 // quadratic in δ_j, of which one root is taken. For the fixed-pivot variants the drawn pivots

@@ -1,0 +1,218 @@
+// End-to-end tests of the synth command line: exit codes, error messages, determinism across
+// thread counts, synth estimate against loops.csv, and resume after SIGKILL.
+#include "src/io/csv.h"
+#include "src/io/file_util.h"
+#include "src/io/system_file.h"
+#include "src/solver/test_systems.h"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace synth {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CommandResult RunSynth(const std::string& arguments) {
+  const std::string command = std::string(SYNTH_BINARY) + " " + arguments + " 2>&1";
+  CommandResult result;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return result;
+  char buffer[4096];
+  std::size_t n;
+  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return result;
+}
+
+class CliTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("synth_cli_test_" + std::to_string(getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  std::string Write(const std::string& name, const std::string& contents) {
+    const fs::path path = dir_ / name;
+    std::ofstream(path) << contents;
+    return path.string();
+  }
+  // A system file for the dense quadratic family in n unknowns (automatic start pair).
+  std::string DenseQuadraticFile(int n) {
+    SystemFile file;
+    file.system = DenseQuadraticFamily(n);
+    return Write("dense" + std::to_string(n) + ".yaml", FormatSystemFile(file));
+  }
+  fs::path dir_;
+};
+
+std::vector<std::string> SortedRows(const std::string& csv_path) {
+  Expected<CsvTable> table = ReadCsvFile(csv_path);
+  EXPECT_TRUE(table.has_value());
+  std::vector<std::string> rows;
+  if (!table) return rows;
+  for (const auto& row : table->rows) {
+    std::string joined;
+    for (std::size_t k = 1; k < row.size(); ++k) joined += row[k] + ",";  // drop the class id
+    rows.push_back(joined);
+  }
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+std::vector<std::string> Column(const std::string& csv_path, const std::string& name) {
+  Expected<CsvTable> table = ReadCsvFile(csv_path);
+  std::vector<std::string> values;
+  if (!table) return values;
+  const int c = table->Column(name);
+  for (const auto& row : table->rows) values.push_back(row[static_cast<std::size_t>(c)]);
+  return values;
+}
+
+TEST_F(CliTest, HelpAndVersionWork) {
+  EXPECT_EQ(RunSynth("--help").exit_code, 0);
+  const CommandResult version = RunSynth("--version");
+  EXPECT_EQ(version.exit_code, 0);
+  EXPECT_NE(version.output.find("synth "), std::string::npos);
+  EXPECT_EQ(RunSynth("no-such-command").exit_code, 2);
+}
+
+TEST_F(CliTest, BadEquationsExitWithFileLineAndColumn) {
+  const std::string path = Write("bad.yaml",
+                                 "variables: [x, y]\n"
+                                 "parameters: [a]\n"
+                                 "equations:\n"
+                                 "  - x^2 + a*y - 1\n"
+                                 "  - y^2 - q*x\n");
+  const CommandResult result = RunSynth("solve " + path + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(result.exit_code, 2);
+  EXPECT_NE(result.output.find(path + ":5:"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("equations[1]"), std::string::npos) << result.output;
+  EXPECT_NE(result.output.find("'q'"), std::string::npos) << result.output;
+}
+
+TEST_F(CliTest, RefusesAnExistingOutputDirectoryWithoutForce) {
+  const std::string path = DenseQuadraticFile(2);
+  fs::create_directories(dir_ / "exists");
+  EXPECT_EQ(RunSynth("solve " + path + " --quiet --out " + (dir_ / "exists").string()).exit_code,
+            2);
+  EXPECT_EQ(RunSynth("solve " + path + " --quiet --force --out " + (dir_ / "exists").string())
+                .exit_code,
+            0);
+}
+
+TEST_F(CliTest, SameSeedGivesTheSameSolutionsOnOneAndTwoThreads) {
+  const std::string path = DenseQuadraticFile(6);
+  const std::string one = (dir_ / "one").string();
+  const std::string two = (dir_ / "two").string();
+  ASSERT_EQ(RunSynth("solve " + path + " --quiet --seed 3 --threads 1 --out " + one).exit_code, 0);
+  ASSERT_EQ(RunSynth("solve " + path + " --quiet --seed 3 --threads 2 --out " + two).exit_code, 0);
+  const auto rows_one = SortedRows(one + "/solutions.csv");
+  EXPECT_EQ(rows_one.size(), 64u);
+  EXPECT_EQ(rows_one, SortedRows(two + "/solutions.csv"));
+  for (const char* column : {"started", "ended", "recaptured", "new", "failed"}) {
+    EXPECT_EQ(Column(one + "/loops.csv", column), Column(two + "/loops.csv", column)) << column;
+  }
+}
+
+TEST_F(CliTest, EstimateReproducesTheLoopLogOfARun) {
+  const std::string path = DenseQuadraticFile(6);
+  const std::string out = (dir_ / "run").string();
+  ASSERT_EQ(RunSynth("solve " + path + " --quiet --seed 2 --out " + out).exit_code, 0);
+  const CommandResult estimate = RunSynth("estimate " + out + "/loops.csv");
+  ASSERT_EQ(estimate.exit_code, 0) << estimate.output;
+  Expected<CsvTable> recomputed = ParseCsv(estimate.output, "stdout");
+  ASSERT_TRUE(recomputed.has_value());
+  Expected<CsvTable> logged = ReadCsvFile(out + "/loops.csv");
+  ASSERT_TRUE(logged.has_value());
+  ASSERT_EQ(recomputed->rows.size(), logged->rows.size());
+  int compared = 0;
+  for (const char* column : {"lp", "lp_low", "lp_high", "chapman", "chapman_low",
+                             "chapman_high", "schnabel", "schnabel_low", "schnabel_high"}) {
+    const int a = recomputed->Column(column);
+    const int b = logged->Column(column);
+    ASSERT_GE(a, 0);
+    ASSERT_GE(b, 0);
+    for (std::size_t r = 0; r < logged->rows.size(); ++r) {
+      const std::string& x = recomputed->rows[r][static_cast<std::size_t>(a)];
+      const std::string& y = logged->rows[r][static_cast<std::size_t>(b)];
+      if (x.empty() || y.empty()) {
+        EXPECT_EQ(x, y);
+        continue;
+      }
+      const double u = *ParseNumber(x), v = *ParseNumber(y);
+      if (std::isinf(u) || std::isinf(v)) {
+        EXPECT_EQ(u, v);
+      } else {
+        EXPECT_NEAR(u, v, 1e-9 * std::max(1.0, std::abs(v)));
+        ++compared;
+      }
+    }
+  }
+  EXPECT_GT(compared, 20);
+}
+
+TEST_F(CliTest, ARunKilledMidwayAndResumedFindsTheSameSolutions) {
+  const std::string path = DenseQuadraticFile(8);
+  const std::string reference = (dir_ / "reference").string();
+  ASSERT_EQ(RunSynth("solve " + path + " --quiet --seed 5 --threads 2 --out " + reference)
+                .exit_code,
+            0);
+  const std::string killed = (dir_ / "killed").string();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    execl(SYNTH_BINARY, SYNTH_BINARY, "solve", path.c_str(), "--quiet", "--seed", "5",
+          "--threads", "2", "--out", killed.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for a checkpoint with a few loops in it, then kill without warning.
+  const fs::path checkpoint = fs::path(killed) / "checkpoint.txt";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  bool ready = false;
+  while (std::chrono::steady_clock::now() < deadline) {
+    std::error_code ec;
+    if (fs::exists(checkpoint, ec) && fs::file_size(checkpoint, ec) > 20000) {
+      ready = true;
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(ready);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run finished before it could be killed";
+  EXPECT_FALSE(fs::exists(fs::path(killed) / "summary.json"));
+  const CommandResult resumed = RunSynth("resume " + killed + " --quiet");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  const auto rows = SortedRows(killed + "/solutions.csv");
+  EXPECT_EQ(rows.size(), 256u);
+  EXPECT_EQ(rows, SortedRows(reference + "/solutions.csv"));
+  EXPECT_EQ(Column(killed + "/loops.csv", "recaptured"),
+            Column(reference + "/loops.csv", "recaptured"));
+}
+
+}  // namespace
+}  // namespace synth
