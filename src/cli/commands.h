@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include <functional>
+#include <string>
 
 namespace synth::cli {
 
@@ -14,5 +15,10 @@ Command RegisterTrack(CLI::App& app);
 Command RegisterSolve(CLI::App& app);
 Command RegisterResume(CLI::App& app);
 Command RegisterEstimate(CLI::App& app);
+Command RegisterFourBar(CLI::App& app);
+
+struct MonodromyFlags;
+// Continues a `synth fourbar` run from its directory.
+int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags);
 
 }  // namespace synth::cli

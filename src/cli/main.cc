@@ -17,7 +17,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::vector<synth::cli::Command> commands = {
       synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
-      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app)};
+      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app),
+      synth::cli::RegisterFourBar(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -114,6 +114,12 @@ int RunResume(const ResumeArgs& args) {
     std::fprintf(stderr, "%s: not a synth run description\n", run_path.c_str());
     return kExitBadInput;
   }
+  if (run["command"] == "fourbar") {
+    MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
+    if (args.threads >= 0) flags.threads = args.threads;
+    flags.quiet = args.quiet;
+    return ResumeFourBar(dir, flags);
+  }
   if (run["command"] != "solve") {
     std::fprintf(stderr, "%s: resume of '%s' runs is not supported by this build\n",
                  run_path.c_str(), run["command"].get<std::string>().c_str());
