@@ -1,6 +1,6 @@
 synth_add_library(NAME cli_commands
   SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc estimate_command.cc
-       fourbar_command.cc
+       fourbar_command.cc certify_command.cc
   DEPS synth_io synth_estimate synth_solver synth_mechanisms)
 if(CLI11_FOUND)
   target_link_libraries(synth_cli_commands PUBLIC CLI11::CLI11)

@@ -18,7 +18,9 @@ Command RegisterEstimate(CLI::App& app);
 Command RegisterFourBar(CLI::App& app);
 
 struct MonodromyFlags;
+struct CertifyFlags;
 // Continues a `synth fourbar` run from its directory.
-int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags);
+int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags, const CertifyFlags& certify);
+Command RegisterCertify(CLI::App& app);
 
 }  // namespace synth::cli

@@ -28,6 +28,7 @@ struct FourBarArgs {
   std::string out;
   bool force = false;
   MonodromyFlags flags;
+  CertifyFlags certify;
 };
 
 FourBarVariant VariantOf(const FourBarTask& task) {
@@ -54,9 +55,16 @@ bool SameFourBar(const FourBarLinkage& u, const FourBarLinkage& v, double tolera
 
 // linkages.csv and the four-bar part of summary.json.
 int FinishFourBar(const std::string& dir, const FourBarTask& task, const FourBarProblem& problem,
-                  MonodromySolver& solver, const MonodromyRunResult& result,
-                  const MonodromyFlags& flags) {
-  nlohmann::json summary = WriteMonodromyOutputs(dir, problem.system, solver, result, flags);
+                  MonodromySolver& solver, MonodromyRunResult& result,
+                  const MonodromyFlags& flags, const CertifyFlags& certify) {
+  CertificationResult certification;
+  const bool finished = result.summary.termination != MonodromyTermination::kInterrupted &&
+                        result.summary.termination != MonodromyTermination::kFailed;
+  if (certify.certify && finished) {
+    certification = CertifyRun(solver, flags, certify, dir, result);
+  }
+  nlohmann::json summary =
+      WriteMonodromyOutputs(dir, problem.system, solver, result, flags, &certification);
   const SolutionSet& set = solver.solutions();
   const VectorXc& p = solver.base_parameters();
   CsvTable table;
@@ -106,7 +114,7 @@ int FinishFourBar(const std::string& dir, const FourBarTask& task, const FourBar
   if (result.summary.termination == MonodromyTermination::kInterrupted) {
     std::fprintf(stderr, "interrupted: continue with  synth resume %s\n", dir.c_str());
   }
-  return ExitCodeFor(result.summary);
+  return ExitCodeFor(result.summary, &certification);
 }
 
 int RunFourBar(FourBarArgs& args) {
@@ -132,7 +140,9 @@ int RunFourBar(FourBarArgs& args) {
   std::string dir;
   if (!PrepareOutputDirectory(args.task_path, args.out, args.force, &dir)) return kExitBadInput;
   WriteOutput(dir, "tasks.yaml", *text);
-  nlohmann::json run = {{"command", "fourbar"}, {"flags", args.flags.ToJson()}};
+  nlohmann::json run = {{"command", "fourbar"},
+                        {"flags", args.flags.ToJson()},
+                        {"certify", args.certify.ToJson()}};
   WriteOutput(dir, "run.json", run.dump(2) + "\n");
   fs::remove(fs::path(dir) / kCheckpointFile);
 
@@ -161,13 +171,14 @@ int RunFourBar(FourBarArgs& args) {
   WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
 
   MonodromySolver solver(problem.system, problem.symmetries, options);
-  const MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, target, {*start}, nullptr);
-  return FinishFourBar(dir, *task, problem, solver, result, args.flags);
+  MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, target, {*start}, nullptr);
+  return FinishFourBar(dir, *task, problem, solver, result, args.flags, args.certify);
 }
 
 }  // namespace
 
-int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags) {
+int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags,
+                  const CertifyFlags& certify) {
   const std::string task_path = (fs::path(dir) / "tasks.yaml").string();
   Expected<FourBarTask> task = ReadFourBarTask(task_path);
   if (!task) {
@@ -189,9 +200,9 @@ int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags) {
   MonodromySolver solver(problem.system, problem.symmetries, flags.ToOptions());
   std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", dir.c_str(),
                state->representatives.size(), state->loops.size());
-  const MonodromyRunResult result =
+  MonodromyRunResult result =
       RunMonodromy(solver, flags, dir, state->base_parameters, {}, &*state);
-  return FinishFourBar(dir, *task, problem, solver, result, flags);
+  return FinishFourBar(dir, *task, problem, solver, result, flags, certify);
 }
 
 Command RegisterFourBar(CLI::App& app) {
@@ -202,6 +213,8 @@ Command RegisterFourBar(CLI::App& app) {
   sub->add_option("--out", args->out, "Output directory (default synth-out/<input name>)");
   sub->add_flag("--force", args->force, "Overwrite an existing output directory");
   args->flags.AddTo(*sub);
+  args->certify.certify = true;
+  args->certify.AddTo(*sub, /*default_on=*/true);
   return [args, sub]() { return sub->parsed() ? RunFourBar(*args) : -1; };
 }
 

@@ -141,7 +141,8 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
 nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
                                      const MonodromySolver& solver,
                                      const MonodromyRunResult& result,
-                                     const MonodromyFlags& flags) {
+                                     const MonodromyFlags& flags,
+                                     const CertificationResult* certification) {
   const SolutionSet& set = solver.solutions();
   std::vector<std::int64_t> ids;
   std::vector<VectorXc> points;
@@ -153,7 +154,24 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
       points.push_back(set.point(p));
     }
   }
-  WriteOutput(directory, "solutions.csv", FormatPointsCsv("class", system.variables, ids, points));
+  if (certification && certification->requested &&
+      certification->krawczyk.certificates.size() == points.size()) {
+    // solutions.csv lists points class by class; certificates are in point-index order.
+    std::vector<std::vector<std::string>> certified;
+    const std::vector<std::string> extra_names = {"certified"};
+    for (int c = 0; c < set.num_classes(); ++c) {
+      for (int p : set.class_points(c)) {
+        certified.push_back(
+            {certification->krawczyk.certificates[static_cast<std::size_t>(p)].certified ? "true"
+                                                                                        : "false"});
+      }
+    }
+    WriteOutput(directory, "solutions.csv",
+                FormatPointsCsv("class", system.variables, ids, points, extra_names, certified));
+  } else {
+    WriteOutput(directory, "solutions.csv",
+                FormatPointsCsv("class", system.variables, ids, points));
+  }
   WriteOutput(directory, "parameters.csv",
               FormatParametersCsv(system.parameters, solver.base_parameters()));
   WriteOutput(directory, "loops.csv", FormatLoopsCsv(result.summary.loops, result.estimates));
@@ -199,6 +217,11 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
   }
   summary["estimates"] = estimates;
   if (!s.message.empty()) summary["message"] = s.message;
+  if (certification && certification->requested) {
+    AddCertification(directory, *certification, summary);
+  } else {
+    summary["trace_test"] = {{"performed", false}};
+  }
   return summary;
 }
 
@@ -206,11 +229,143 @@ bool WriteSummary(const std::string& directory, const nlohmann::json& summary) {
   return WriteOutput(directory, "summary.json", summary.dump(2) + "\n");
 }
 
-int ExitCodeFor(const MonodromySummary& summary) {
+int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification) {
   switch (summary.termination) {
     case MonodromyTermination::kInterrupted: return kExitInterrupted;
     case MonodromyTermination::kFailed: return kExitRuntimeFailure;
-    default: return kExitOk;
+    default: break;
+  }
+  if (certification && certification->requested && !certification->trace.passed) {
+    return kExitNotCertified;
+  }
+  return kExitOk;
+}
+
+void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
+  if (default_on) {
+    app.add_flag("--no-certify{false}", certify,
+                 "Skip the trace test and the per-solution certificates");
+  } else {
+    app.add_flag("--certify", certify,
+                 "After monodromy, certify completeness (trace test) and every solution "
+                 "(Krawczyk)");
+  }
+  app.add_option("--certify-rounds", rounds,
+                 "Trace-test rounds: after a failed test monodromy continues, up to N tests")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--trace-direction", direction,
+                 "Parameters moved by the trace test's pencil, comma-separated (default: all)");
+  app.add_option("--trace-form", form,
+                 "Variable defining the trace test's linear form (default: a random form)");
+}
+
+nlohmann::json CertifyFlags::ToJson() const {
+  return {{"certify", certify}, {"rounds", rounds}, {"direction", direction}, {"form", form}};
+}
+
+CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on) {
+  CertifyFlags flags;
+  flags.certify = json.value("certify", default_on);
+  flags.rounds = json.value("rounds", flags.rounds);
+  flags.direction = json.value("direction", std::string());
+  flags.form = json.value("form", std::string());
+  return flags;
+}
+
+bool CertifyFlags::ToOptions(const PolynomialSystem& system, const MonodromyFlags& flags,
+                             int round, TraceTestOptions* options, std::string* why) const {
+  options->seed = flags.seed * 1000 + static_cast<std::uint64_t>(round) + 17;
+  options->monodromy = flags.ToOptions();
+  options->monodromy.seed = options->seed;
+  options->monodromy.time_limit_seconds = 0;
+  options->direction_parameters.clear();
+  std::size_t start = 0;
+  while (start < direction.size()) {
+    std::size_t end = direction.find(',', start);
+    if (end == std::string::npos) end = direction.size();
+    const std::string name = direction.substr(start, end - start);
+    const int index = system.ParameterIndex(name);
+    if (index < 0) {
+      *why = "--trace-direction: '" + name + "' is not a parameter of the system";
+      return false;
+    }
+    options->direction_parameters.push_back(index);
+    start = end + 1;
+  }
+  options->form_variable = -1;
+  if (!form.empty()) {
+    options->form_variable = system.VariableIndex(form);
+    if (options->form_variable < 0) {
+      *why = "--trace-form: '" + form + "' is not a variable of the system";
+      return false;
+    }
+  }
+  return true;
+}
+
+CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& flags,
+                               const CertifyFlags& certify, const std::string& directory,
+                               MonodromyRunResult& result) {
+  CertificationResult out;
+  out.requested = true;
+  while (true) {
+    TraceTestOptions options;
+    std::string why;
+    if (!certify.ToOptions(solver.system(), flags, out.rounds, &options, &why)) {
+      out.trace.message = why;
+      return out;
+    }
+    std::vector<VectorXc> points;
+    const SolutionSet& set = solver.solutions();
+    for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
+    if (!flags.quiet) {
+      std::fprintf(stderr, "trace test (round %d): %zu solutions, searching the other solutions W'\n",
+                   out.rounds + 1, points.size());
+    }
+    out.trace = RunTraceTest(solver.system(), solver.base_parameters(), points, options, {},
+                             &InterruptFlag());
+    ++out.rounds;
+    if (!flags.quiet) {
+      std::fprintf(stderr, "trace test (round %d): %s, residual %.3g, %lld other solutions%s%s\n",
+                   out.rounds, out.trace.passed ? "passed" : "FAILED", out.trace.residual,
+                   static_cast<long long>(out.trace.other_solutions),
+                   out.trace.message.empty() ? "" : "; ", out.trace.message.c_str());
+    }
+    if (out.trace.passed || out.rounds >= certify.rounds || InterruptFlag().load()) break;
+    // Not complete (or W' incomplete): more monodromy on W, then test again with a new W'.
+    MonodromyState state = solver.State();
+    state.stale = 0;
+    MonodromyFlags more = flags;
+    result = RunMonodromy(solver, more, directory, state.base_parameters, {}, &state);
+    if (result.summary.termination == MonodromyTermination::kInterrupted) break;
+  }
+  std::vector<VectorXc> points;
+  const SolutionSet& set = solver.solutions();
+  for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
+  out.krawczyk = CertifySolutions(solver.evaluator(), points, solver.base_parameters(), {});
+  if (!flags.quiet) std::fprintf(stderr, "%s\n", out.krawczyk.BriefReport().c_str());
+  return out;
+}
+
+void AddCertification(const std::string& directory, const CertificationResult& c,
+                      nlohmann::json& summary) {
+  nlohmann::json trace = {{"performed", c.trace.performed},
+                          {"passed", c.trace.passed},
+                          {"residual", JsonNumber(c.trace.residual)},
+                          {"other_solutions", c.trace.other_solutions},
+                          {"direction", c.trace.direction},
+                          {"form", c.trace.form},
+                          {"rounds", c.rounds},
+                          {"paths_tracked", c.trace.paths_tracked}};
+  if (!c.trace.message.empty()) trace["message"] = c.trace.message;
+  summary["trace_test"] = trace;
+  summary["certified_solutions"] = c.krawczyk.certified;
+  summary["certificate_boxes_disjoint"] = c.krawczyk.boxes_disjoint;
+  if (c.trace.performed) {
+    EstimatorOptions estimator;
+    const std::vector<LoopCounts> counts = Counts(c.trace.other_monodromy.loops);
+    WriteOutput(directory, "trace_loops.csv",
+                FormatLoopsCsv(c.trace.other_monodromy.loops, EstimateLoops(counts, estimator)));
   }
 }
 

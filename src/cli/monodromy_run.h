@@ -4,7 +4,9 @@
 #pragma once
 
 #include "src/estimate/capture_recapture.h"
+#include "src/solver/certify.h"
 #include "src/solver/monodromy.h"
+#include "src/solver/trace_test.h"
 #include "src/solver/system.h"
 
 #include <CLI/CLI.hpp>
@@ -37,6 +39,40 @@ struct MonodromyRunResult {
   std::vector<LoopEstimates> estimates;
 };
 
+// Completeness certificate flags: the trace test after monodromy, repeated with more
+// monodromy when it fails, and Krawczyk certificates of every solution.
+struct CertifyFlags {
+  bool certify = false;
+  int rounds = 3;
+  std::string direction;  // comma-separated parameter names; empty = all parameters
+  std::string form;       // variable name; empty = a random linear form
+
+  void AddTo(CLI::App& app, bool default_on);
+  nlohmann::json ToJson() const;
+  static CertifyFlags FromJson(const nlohmann::json& json, bool default_on);
+  // Translates names into TraceTestOptions; false (with a message) for unknown names.
+  bool ToOptions(const PolynomialSystem& system, const MonodromyFlags& flags, int round,
+                 TraceTestOptions* options, std::string* why) const;
+};
+
+struct CertificationResult {
+  bool requested = false;
+  TraceTestResult trace;
+  int rounds = 0;
+  CertifySummary krawczyk;
+};
+
+// Runs the trace test on the solver's solution set; while it fails and rounds remain,
+// continues monodromy (resetting the stale count) and tests again. Then certifies every
+// solution by Krawczyk's method. `result` is updated with the continued monodromy.
+CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& flags,
+                               const CertifyFlags& certify, const std::string& directory,
+                               MonodromyRunResult& result);
+
+// Adds the certification columns and summary fields; writes trace_loops.csv.
+void AddCertification(const std::string& directory, const CertificationResult& certification,
+                      nlohmann::json& summary);
+
 // Runs the solver from (base, starts), or resumes from `resume` when it is not null, writing
 // the checkpoint in `directory` and reporting progress on stderr.
 MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& flags,
@@ -48,11 +84,13 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
 // (the caller adds its own fields and writes it with WriteSummary).
 nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
                                      const MonodromySolver& solver,
-                                     const MonodromyRunResult& result, const MonodromyFlags& flags);
+                                     const MonodromyRunResult& result, const MonodromyFlags& flags,
+                                     const CertificationResult* certification = nullptr);
 bool WriteSummary(const std::string& directory, const nlohmann::json& summary);
 
-// Exit code for a finished run: 130 when interrupted, 1 when it failed, else 0.
-int ExitCodeFor(const MonodromySummary& summary);
+// Exit code for a finished run: 130 when interrupted, 1 when it failed, 3 when a requested
+// certificate failed, else 0.
+int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification = nullptr);
 
 inline constexpr const char* kCheckpointFile = "checkpoint.txt";
 std::string CheckpointFingerprint(const PolynomialSystem& system, std::uint64_t seed);

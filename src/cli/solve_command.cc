@@ -22,19 +22,28 @@ struct SolveArgs {
   std::string out;
   bool force = false;
   MonodromyFlags flags;
+  CertifyFlags certify;
 };
 
 // Finishes a run (fresh or resumed): outputs, summary, message, exit code.
 int FinishSolve(const std::string& dir, const SystemFile& file, MonodromySolver& solver,
-                const MonodromyRunResult& result, const MonodromyFlags& flags) {
-  nlohmann::json summary = WriteMonodromyOutputs(dir, file.system, solver, result, flags);
+                MonodromyRunResult& result, const MonodromyFlags& flags,
+                const CertifyFlags& certify) {
+  CertificationResult certification;
+  const bool finished = result.summary.termination != MonodromyTermination::kInterrupted &&
+                        result.summary.termination != MonodromyTermination::kFailed;
+  if (certify.certify && finished) {
+    certification = CertifyRun(solver, flags, certify, dir, result);
+  }
+  nlohmann::json summary =
+      WriteMonodromyOutputs(dir, file.system, solver, result, flags, &certification);
   summary["system"] = "system.yaml";
   WriteSummary(dir, summary);
   std::fprintf(stderr, "%s\noutput in %s\n", result.summary.BriefReport().c_str(), dir.c_str());
   if (result.summary.termination == MonodromyTermination::kInterrupted) {
     std::fprintf(stderr, "interrupted: continue with  synth resume %s\n", dir.c_str());
   }
-  return ExitCodeFor(result.summary);
+  return ExitCodeFor(result.summary, &certification);
 }
 
 int RunSolve(SolveArgs& args) {
@@ -85,13 +94,15 @@ int RunSolve(SolveArgs& args) {
   stored.start_solutions = starts;
   stored.target_parameters.reset();
   WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
-  nlohmann::json run = {{"command", "solve"}, {"flags", args.flags.ToJson()}};
+  nlohmann::json run = {{"command", "solve"},
+                        {"flags", args.flags.ToJson()},
+                        {"certify", args.certify.ToJson()}};
   WriteOutput(dir, "run.json", run.dump(2) + "\n");
   std::filesystem::remove(std::filesystem::path(dir) / kCheckpointFile);
 
   MonodromySolver solver(system, file->symmetries, options);
-  const MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, base, starts, nullptr);
-  return FinishSolve(dir, *file, solver, result, args.flags);
+  MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, base, starts, nullptr);
+  return FinishSolve(dir, *file, solver, result, args.flags, args.certify);
 }
 
 struct ResumeArgs {
@@ -118,7 +129,8 @@ int RunResume(const ResumeArgs& args) {
     MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
     if (args.threads >= 0) flags.threads = args.threads;
     flags.quiet = args.quiet;
-    return ResumeFourBar(dir, flags);
+    return ResumeFourBar(dir, flags,
+                         CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), true));
   }
   if (run["command"] != "solve") {
     std::fprintf(stderr, "%s: resume of '%s' runs is not supported by this build\n",
@@ -148,9 +160,11 @@ int RunResume(const ResumeArgs& args) {
   MonodromySolver solver(file->system, file->symmetries, flags.ToOptions());
   std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", dir.c_str(),
                state->representatives.size(), state->loops.size());
-  const MonodromyRunResult result =
+  MonodromyRunResult result =
       RunMonodromy(solver, flags, dir, state->base_parameters, {}, &*state);
-  return FinishSolve(dir, *file, solver, result, flags);
+  const CertifyFlags certify =
+      CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false);
+  return FinishSolve(dir, *file, solver, result, flags, certify);
 }
 
 }  // namespace
@@ -162,6 +176,7 @@ Command RegisterSolve(CLI::App& app) {
   sub->add_option("--out", args->out, "Output directory (default synth-out/<input name>)");
   sub->add_flag("--force", args->force, "Overwrite an existing output directory");
   args->flags.AddTo(*sub);
+  args->certify.AddTo(*sub, /*default_on=*/false);
   return [args, sub]() { return sub->parsed() ? RunSolve(*args) : -1; };
 }
 

@@ -115,6 +115,15 @@ RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance,
   }
   evaluator_.EvaluateWithJacobian(x.data(), p.data(), f_.data(), jacobian_.data(), eval_ws_);
   result.residual = f_.cwiseAbs().maxCoeff();
+  // Condition of the scaled Jacobian R·J·W: columns weighted like the norm (W = diag of
+  // max(1, |x_i|)), rows equilibrated. This measures the sensitivity of the solution in the
+  // weighted norm the tracker uses, independent of the units of variables and equations.
+  UpdateWeights(x);
+  for (int j = 0; j < n_; ++j) jacobian_.col(j) *= weights_[j].real();
+  for (int i = 0; i < n_; ++i) {
+    const double row = jacobian_.row(i).cwiseAbs().maxCoeff();
+    if (row > 0) jacobian_.row(i) /= row;
+  }
   if (solver_->Factor(jacobian_)) {
     const double rcond = solver_->ReciprocalCondition();
     result.condition = rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
@@ -244,7 +253,12 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       }
       double previous = n0;
       bool converged = false;
-      for (int it = 1; ok && it < o.max_corrector_iterations; ++it) {
+      // The corrected point must be accurate well below the next predictor error target,
+      // which shrinks with the nonlinearity ω; otherwise the error carried into the next step
+      // dominates its predictor error and the step size collapses.
+      double tolerance = o.corrector_tolerance;
+      int max_iterations = o.max_corrector_iterations;
+      for (int it = 1; ok && it < max_iterations; ++it) {
         evaluator_.Evaluate(x_hat_.data(), p_step_.data(), f_.data(), eval_ws_);
         SolveNegated(f_, dx_);
         const double update = WeightedNorm(dx_);
@@ -254,13 +268,23 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
           break;
         }
         const double ratio = previous > 0 ? update / previous : 0.0;
-        if (it == 1) theta = ratio;
+        if (it == 1) {
+          theta = ratio;
+          if (n0 > 1e-11 && theta > 0) {
+            const double omega_estimate = 2.0 * theta / n0;
+            const double needed = 1e-3 * 0.5 * a / omega_estimate;
+            if (needed < tolerance) {
+              tolerance = std::max(needed, 1e-14);
+              max_iterations = o.max_corrector_iterations + 3;
+            }
+          }
+        }
         // Approximate-zero test: contraction by at least a at every iteration.
         if (ratio > a && update > 1e-14) {
           ok = false;
           break;
         }
-        if (update <= o.corrector_tolerance) {
+        if (update <= tolerance) {
           converged = true;
           break;
         }
@@ -280,7 +304,8 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       x_ = x_hat_;
       s = s_next;
       UpdateWeights(x_);
-      omega = n0 > 0 ? 2.0 * theta / n0 : 0.0;
+      // Below ~1e-11 the first update is rounding noise and so is θ: no curvature information.
+      omega = n0 > 1e-11 ? 2.0 * theta / n0 : 0.0;
       // Predictor error target: the corrector contracts comfortably (θ ≈ a/2) and converges to
       // the tolerance within its iterations (chord Newton: error ~ ω^(k-1) n0^k).
       double target = 1e-2;

@@ -1,0 +1,129 @@
+// synth certify DIR | --system SYSTEM.yaml --parameters PARAMS.csv --solutions SOLUTIONS.csv:
+// certify that a solution set (ours, or another solver's) is complete (trace test) and that
+// every point is a distinct regular solution (Krawczyk).
+#include "src/cli/commands.h"
+#include "src/cli/monodromy_run.h"
+#include "src/cli/run_support.h"
+#include "src/io/run_files.h"
+#include "src/io/system_file.h"
+#include "src/solver/solution_set.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
+namespace synth::cli {
+namespace {
+
+struct CertifyArgs {
+  std::string directory;
+  std::string system_path;
+  std::string parameters_path;
+  std::string solutions_path;
+  MonodromyFlags flags;
+  CertifyFlags certify;
+};
+
+int RunCertify(CertifyArgs& args) {
+  namespace fs = std::filesystem;
+  if (!args.directory.empty()) {
+    if (args.system_path.empty()) args.system_path = (fs::path(args.directory) / "system.yaml").string();
+    if (args.parameters_path.empty()) {
+      args.parameters_path = (fs::path(args.directory) / "parameters.csv").string();
+    }
+    if (args.solutions_path.empty()) {
+      args.solutions_path = (fs::path(args.directory) / "solutions.csv").string();
+    }
+  }
+  if (args.system_path.empty() || args.parameters_path.empty() || args.solutions_path.empty()) {
+    std::fprintf(stderr, "give a run directory, or --system, --parameters and --solutions\n");
+    return kExitBadInput;
+  }
+  Expected<SystemFile> file = ReadSystemFile(args.system_path);
+  if (!file) {
+    PrintErrors(file.error());
+    return kExitBadInput;
+  }
+  const PolynomialSystem& system = file->system;
+  Expected<VectorXc> parameters = ReadParametersCsv(args.parameters_path, system.parameters);
+  if (!parameters) {
+    PrintErrors(parameters.error());
+    return kExitBadInput;
+  }
+  Expected<std::vector<VectorXc>> points =
+      ReadPointsCsv(args.solutions_path, system.variables, "", nullptr);
+  if (!points) {
+    PrintErrors(points.error());
+    return kExitBadInput;
+  }
+  if (points->empty()) {
+    std::fprintf(stderr, "%s: no solutions\n", args.solutions_path.c_str());
+    return kExitBadInput;
+  }
+  // A set with a point listed twice is not a set of distinct solutions: reject it as input.
+  MonodromyOptions defaults;
+  SolutionSet distinct(system, {}, defaults.tolerance, 1);
+  for (std::size_t i = 0; i < points->size(); ++i) {
+    const int previous = distinct.FindPoint((*points)[i]);
+    if (previous >= 0) {
+      std::fprintf(stderr,
+                   "%s: row %zu duplicates row %d (the same solution twice); remove duplicates "
+                   "before certifying\n",
+                   args.solutions_path.c_str(), i + 1, previous + 1);
+      return kExitBadInput;
+    }
+    distinct.InsertClass((*points)[i], *parameters);
+  }
+  TraceTestOptions options;
+  std::string why;
+  if (!args.certify.ToOptions(system, args.flags, 0, &options, &why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return kExitBadInput;
+  }
+  const Evaluator evaluator(system);
+  const CertifySummary krawczyk = CertifySolutions(evaluator, *points, *parameters, {});
+  const TraceTestResult trace = RunTraceTest(system, *parameters, *points, options, {}, &InterruptFlag());
+  std::printf(
+      "trace test: %s, residual %.3g, %lld solutions, %lld other solutions, direction %s, form "
+      "%s%s%s\n",
+      trace.passed ? "passed" : "FAILED", trace.residual, static_cast<long long>(trace.solutions),
+      static_cast<long long>(trace.other_solutions), trace.direction.c_str(), trace.form.c_str(),
+      trace.message.empty() ? "" : "; ", trace.message.c_str());
+  std::printf("%s\n", krawczyk.BriefReport().c_str());
+  if (!args.directory.empty()) {
+    CertificationResult result;
+    result.requested = true;
+    result.trace = trace;
+    result.rounds = 1;
+    result.krawczyk = krawczyk;
+    nlohmann::json certificate;
+    AddCertification(args.directory, result, certificate);
+    WriteOutput(args.directory, "certificate.json", certificate.dump(2) + "\n");
+  }
+  return trace.passed && krawczyk.AllCertifiedDistinct() ? kExitOk : kExitNotCertified;
+}
+
+}  // namespace
+
+Command RegisterCertify(CLI::App& app) {
+  auto args = std::make_shared<CertifyArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "certify", "Certify that a solution set is complete (trace test) and every point a distinct solution");
+  sub->add_option("DIR", args->directory, "Output directory of a run (system.yaml, parameters.csv, solutions.csv)");
+  sub->add_option("--system", args->system_path, "System file");
+  sub->add_option("--parameters", args->parameters_path, "CSV name,re,im of the parameters");
+  sub->add_option("--solutions", args->solutions_path, "CSV with <v>_re,<v>_im columns");
+  sub->add_option("--seed", args->flags.seed, "Seed of the trace test's random choices");
+  sub->add_option("--threads", args->flags.threads, "Worker threads (0 = all cores)");
+  args->certify.certify = true;
+  sub->add_option("--trace-direction", args->certify.direction,
+                  "Parameters moved by the pencil, comma-separated (default: all)");
+  sub->add_option("--trace-form", args->certify.form,
+                  "Variable defining the linear form (default: random)");
+  args->flags.quiet = true;
+  return [args, sub]() { return sub->parsed() ? RunCertify(*args) : -1; };
+}
+
+}  // namespace synth::cli

@@ -1,0 +1,359 @@
+#include "src/solver/certify.h"
+
+#include <Eigen/LU>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <span>
+#include <sstream>
+
+namespace synth {
+namespace {
+
+constexpr double kEpsilon = std::numeric_limits<double>::epsilon();
+
+// max over coordinates of max(|Re|, |Im|): the norm whose unit ball is the box shape.
+double BoxNorm(const VectorXc& v) {
+  double norm = 0;
+  for (int i = 0; i < v.size(); ++i) {
+    norm = std::max({norm, std::abs(v[i].real()), std::abs(v[i].imag())});
+  }
+  return norm;
+}
+
+bool AllFinite(const VectorXc& v) {
+  for (int i = 0; i < v.size(); ++i) {
+    if (!std::isfinite(v[i].real()) || !std::isfinite(v[i].imag())) return false;
+  }
+  return true;
+}
+
+bool AllFinite(const MatrixXc& m) {
+  for (int k = 0; k < m.size(); ++k) {
+    const Complex v = m.data()[k];
+    if (!std::isfinite(v.real()) || !std::isfinite(v.imag())) return false;
+  }
+  return true;
+}
+
+std::string Format(const std::string& text, double value) {
+  std::ostringstream out;
+  out.precision(3);
+  out << text << value;
+  return out.str();
+}
+
+// Buffers for one solution at a time, created once and reused (no allocation per attempt).
+struct CertifyWorkspace {
+  explicit CertifyWorkspace(const Evaluator& evaluator)
+      : n(evaluator.num_variables()),
+        ws(evaluator.MakeWorkspace()),
+        f(n),
+        dx(n),
+        x(n),
+        jacobian(n, n),
+        inverse(n, n),
+        lu(n),
+        registers(static_cast<std::size_t>(evaluator.jacobian_register_count())),
+        point(static_cast<std::size_t>(n)),
+        box(static_cast<std::size_t>(n)),
+        parameters(static_cast<std::size_t>(evaluator.num_parameters())),
+        values(static_cast<std::size_t>(n)),
+        interval_jacobian(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        newton(static_cast<std::size_t>(n)),
+        krawczyk(static_cast<std::size_t>(n)) {
+    evaluator.InitializeJacobianRegisters<ComplexInterval>(registers);
+  }
+
+  int n;
+  EvaluatorWorkspace ws;
+  VectorXc f, dx, x;
+  MatrixXc jacobian, inverse;
+  Eigen::PartialPivLU<MatrixXc> lu;
+  std::vector<ComplexInterval> registers;
+  std::vector<ComplexInterval> point;              // x̃ as point intervals
+  std::vector<ComplexInterval> box;                // X, rounded outward
+  std::vector<ComplexInterval> parameters;         // p as point intervals
+  std::vector<ComplexInterval> values;             // F(x̃) or F(X) (discarded)
+  std::vector<ComplexInterval> interval_jacobian;  // J(x̃) or J(X), column-major
+  std::vector<ComplexInterval> newton;             // Y·F(x̃)
+  std::vector<ComplexInterval> krawczyk;           // K(X)
+};
+
+// Factors the double Jacobian in ws.jacobian; false when a pivot is zero or not finite.
+bool FactorJacobian(CertifyWorkspace& ws) {
+  if (!AllFinite(ws.jacobian)) return false;
+  ws.lu.compute(ws.jacobian);
+  const MatrixXc& lu = ws.lu.matrixLU();
+  for (int i = 0; i < lu.rows(); ++i) {
+    if (lu(i, i) == Complex(0.0) || !std::isfinite(std::abs(lu(i, i)))) return false;
+  }
+  return true;
+}
+
+void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const VectorXc& p,
+                 const CertifyOptions& options, CertifyWorkspace& ws,
+                 SolutionCertificate& certificate) {
+  certificate = SolutionCertificate();
+  const int n = evaluator.num_variables();
+  const int m = evaluator.num_parameters();
+  std::string why;
+  if (!options.Validate(&why)) {
+    certificate.reason = "invalid options: " + why;
+    return;
+  }
+  if (evaluator.num_equations() != n) {
+    certificate.reason = "the system is not square";
+    return;
+  }
+  if (x_input.size() != n || p.size() != m) {
+    certificate.reason = "x or p has the wrong size";
+    return;
+  }
+  if (!AllFinite(x_input) || !AllFinite(p)) {
+    certificate.reason = "x or p is not finite";
+    return;
+  }
+
+  // Newton refinement in double.
+  ws.x = x_input;
+  for (int step = 0; step < options.newton_steps; ++step) {
+    evaluator.EvaluateWithJacobian(ws.x.data(), p.data(), ws.f.data(), ws.jacobian.data(), ws.ws);
+    if (!AllFinite(ws.f) || !FactorJacobian(ws)) {
+      certificate.reason = "singular or non-finite Jacobian during Newton refinement";
+      return;
+    }
+    ws.dx.noalias() = ws.lu.solve(ws.f);
+    if (!AllFinite(ws.dx)) {
+      certificate.reason = "Newton refinement diverged";
+      return;
+    }
+    ws.x -= ws.dx;
+    if (BoxNorm(ws.dx) <= 2 * kEpsilon * (1 + BoxNorm(ws.x))) break;
+  }
+  certificate.center = ws.x;
+  certificate.input_distance = BoxNorm(ws.x - x_input);
+  const double error_bound = options.max_relative_error * (1 + BoxNorm(x_input));
+  if (!(certificate.input_distance < error_bound)) {
+    certificate.reason = Format("Newton's method moved x by ", certificate.input_distance) +
+                         Format(" (limit ", error_bound) + "): not an accurate solution";
+    return;
+  }
+
+  // Y ≈ J(x̃)⁻¹ in double.
+  evaluator.EvaluateWithJacobian(ws.x.data(), p.data(), ws.f.data(), ws.jacobian.data(), ws.ws);
+  if (!FactorJacobian(ws)) {
+    certificate.reason = "the Jacobian at x is singular";
+    return;
+  }
+  ws.inverse.noalias() = ws.lu.inverse();
+  if (!AllFinite(ws.inverse)) {
+    certificate.reason = "the Jacobian at x is numerically singular";
+    return;
+  }
+
+  // Y·F(x̃) with F(x̃) enclosed at the point x̃ (parameters are exact point intervals).
+  for (int j = 0; j < m; ++j) ws.parameters[static_cast<std::size_t>(j)] = ComplexInterval(p[j]);
+  for (int i = 0; i < n; ++i) ws.point[static_cast<std::size_t>(i)] = ComplexInterval(ws.x[i]);
+  evaluator.EvaluateWithJacobianGeneric(ws.point.data(), ws.parameters.data(), ws.values.data(),
+                                        ws.interval_jacobian.data(), ws.registers.data());
+  double newton_norm = 0;
+  for (int i = 0; i < n; ++i) {
+    ComplexInterval sum;
+    for (int j = 0; j < n; ++j) {
+      sum += ComplexInterval(ws.inverse(i, j)) * ws.values[static_cast<std::size_t>(j)];
+    }
+    ws.newton[static_cast<std::size_t>(i)] = sum;
+    newton_norm = std::max(newton_norm, sum.Mag());
+  }
+  if (!std::isfinite(newton_norm)) {
+    certificate.reason = "F(x) could not be enclosed (a division by an interval containing 0)";
+    return;
+  }
+
+  const double x_norm = BoxNorm(ws.x);
+  double radius = std::max(options.initial_radius_factor * newton_norm,
+                           options.min_relative_radius * (1 + x_norm));
+  for (int attempt = 1; attempt <= options.max_attempts; ++attempt) {
+    if (!(certificate.input_distance + radius < error_bound)) {
+      certificate.reason = Format("the box needed is wider than the error bound: radius ", radius) +
+                           Format(", limit ", error_bound);
+      return;
+    }
+    certificate.attempts = attempt;
+    for (int i = 0; i < n; ++i) {
+      ws.box[static_cast<std::size_t>(i)] = ComplexInterval::Around(ws.x[i], radius);
+    }
+    evaluator.EvaluateWithJacobianGeneric(ws.box.data(), ws.parameters.data(), ws.values.data(),
+                                          ws.interval_jacobian.data(), ws.registers.data());
+    // K_i = x̃_i − (Y F(x̃))_i + Σ_k (δ_ik − Σ_j Y_ij J_jk(X)) (X_k − x̃_k).
+    bool inside = true;
+    double contraction = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      ComplexInterval k_i = ws.point[si] - ws.newton[si];
+      double row_norm = 0;
+      for (int k = 0; k < n; ++k) {
+        const std::size_t sk = static_cast<std::size_t>(k);
+        ComplexInterval entry(i == k ? 1.0 : 0.0);
+        for (int j = 0; j < n; ++j) {
+          entry -=
+              ComplexInterval(ws.inverse(i, j)) *
+              ws.interval_jacobian[static_cast<std::size_t>(j) + sk * static_cast<std::size_t>(n)];
+        }
+        row_norm += entry.real().Mag() + entry.imag().Mag();
+        k_i += entry * (ws.box[sk] - ws.point[sk]);
+      }
+      contraction = std::max(contraction, row_norm);
+      ws.krawczyk[si] = k_i;
+      // The inward-rounded box x̃ ± r: K inside it means K inside the exact box.
+      const Complex c = ws.x[i];
+      const ComplexInterval inner(
+          Interval::FromBounds(RoundUp(c.real() - radius), RoundDown(c.real() + radius)),
+          Interval::FromBounds(RoundUp(c.imag() - radius), RoundDown(c.imag() + radius)));
+      if (!inner.InteriorContains(k_i)) inside = false;
+    }
+    certificate.contraction = contraction;
+    if (inside) {
+      certificate.certified = true;
+      certificate.radius = radius;
+      certificate.enclosure.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        const std::size_t si = static_cast<std::size_t>(i);
+        // Never empty: K ⊂ X was just checked.
+        certificate.enclosure[si] = *Intersect(ws.krawczyk[si], ws.box[si]);
+      }
+      certificate.reason = "certified";
+      return;
+    }
+    radius *= options.radius_growth;
+  }
+  certificate.reason = Format("K(X) is not inside X for any of the radii tried (last ",
+                              radius / options.radius_growth) +
+                       Format(", ||I - Y J(X)|| <= ", certificate.contraction) + ")";
+}
+
+bool BoxesOverlap(const std::vector<ComplexInterval>& a, const std::vector<ComplexInterval>& b) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].DisjointFrom(b[i])) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool CertifyOptions::Validate(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why) *why = message;
+    return false;
+  };
+  if (!(initial_radius_factor > 1)) return fail("initial_radius_factor must be > 1");
+  if (!(min_relative_radius > 0 && min_relative_radius < 1)) {
+    return fail("min_relative_radius must be in (0, 1)");
+  }
+  if (!(radius_growth > 1 && std::isfinite(radius_growth)))
+    return fail("radius_growth must be > 1");
+  if (max_attempts < 1) return fail("max_attempts must be >= 1");
+  if (newton_steps < 0) return fail("newton_steps must be >= 0");
+  if (!(max_relative_error > 0 && std::isfinite(max_relative_error))) {
+    return fail("max_relative_error must be > 0");
+  }
+  return true;
+}
+
+std::vector<ComplexInterval> CertificateBox(const SolutionCertificate& certificate) {
+  std::vector<ComplexInterval> box(static_cast<std::size_t>(certificate.center.size()));
+  for (int i = 0; i < certificate.center.size(); ++i) {
+    box[static_cast<std::size_t>(i)] =
+        ComplexInterval::Around(certificate.center[i], certificate.radius);
+  }
+  return box;
+}
+
+SolutionCertificate CertifySolution(const Evaluator& evaluator, const VectorXc& x,
+                                    const VectorXc& p, const CertifyOptions& options) {
+  CertifyWorkspace ws(evaluator);
+  SolutionCertificate certificate;
+  CertifyInto(evaluator, x, p, options, ws, certificate);
+  return certificate;
+}
+
+std::string CertifySummary::BriefReport() const {
+  std::ostringstream out;
+  out << "certify: " << certified << "/" << total << " certified, ";
+  if (boxes_disjoint) {
+    out << "boxes pairwise disjoint";
+  } else {
+    out << overlapping.size() << " overlapping pairs of boxes";
+  }
+  out << ", " << wall_seconds << " s";
+  return out.str();
+}
+
+CertifySummary CertifySolutions(const Evaluator& evaluator, const std::vector<VectorXc>& xs,
+                                const VectorXc& p, const CertifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  CertifySummary summary;
+  summary.total = static_cast<int>(xs.size());
+  summary.certificates.resize(xs.size());
+  CertifyWorkspace ws(evaluator);
+  std::vector<int> certified;
+  for (std::size_t s = 0; s < xs.size(); ++s) {
+    CertifyInto(evaluator, xs[s], p, options, ws, summary.certificates[s]);
+    if (summary.certificates[s].certified) certified.push_back(static_cast<int>(s));
+  }
+  summary.certified = static_cast<int>(certified.size());
+
+  // Sweep along the coordinate part (real or imaginary part of one variable) in which the
+  // centers are most spread: sort by lower bound; only boxes whose lower bound lies below
+  // the current box's upper bound can overlap it.
+  const int n = evaluator.num_variables();
+  std::vector<std::vector<ComplexInterval>> boxes(xs.size());
+  for (int s : certified)
+    boxes[static_cast<std::size_t>(s)] =
+        CertificateBox(summary.certificates[static_cast<std::size_t>(s)]);
+  int sweep = 0;  // 2·coordinate + (0 real, 1 imaginary)
+  double best_spread = -1;
+  for (int part = 0; part < 2 * n && !certified.empty(); ++part) {
+    double lo = std::numeric_limits<double>::infinity();
+    double hi = -lo;
+    for (int s : certified) {
+      const Complex c = summary.certificates[static_cast<std::size_t>(s)].center[part / 2];
+      const double v = part % 2 == 0 ? c.real() : c.imag();
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
+    }
+    if (hi - lo > best_spread) {
+      best_spread = hi - lo;
+      sweep = part;
+    }
+  }
+  auto sweep_interval = [&](int s) -> const Interval& {
+    const ComplexInterval& z =
+        boxes[static_cast<std::size_t>(s)][static_cast<std::size_t>(sweep / 2)];
+    return sweep % 2 == 0 ? z.real() : z.imag();
+  };
+  std::sort(certified.begin(), certified.end(),
+            [&](int a, int b) { return sweep_interval(a).lo() < sweep_interval(b).lo(); });
+  for (std::size_t a = 0; a < certified.size(); ++a) {
+    const double upper = sweep_interval(certified[a]).hi();
+    for (std::size_t b = a + 1; b < certified.size() && sweep_interval(certified[b]).lo() <= upper;
+         ++b) {
+      if (BoxesOverlap(boxes[static_cast<std::size_t>(certified[a])],
+                       boxes[static_cast<std::size_t>(certified[b])])) {
+        summary.overlapping.emplace_back(std::min(certified[a], certified[b]),
+                                         std::max(certified[a], certified[b]));
+      }
+    }
+  }
+  std::sort(summary.overlapping.begin(), summary.overlapping.end());
+  summary.boxes_disjoint = summary.overlapping.empty();
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace synth

@@ -1,0 +1,501 @@
+#include "src/solver/certify.h"
+
+#include "src/core/random.h"
+#include "src/solver/interval.h"
+#include "src/solver/monodromy.h"
+#include "src/solver/start_pair.h"
+#include "src/solver/test_systems.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <complex>
+#include <limits>
+
+namespace synth {
+namespace {
+
+using LongComplex = std::complex<long double>;
+
+// A double m·2^e with m uniform in ±[1, 2) and e uniform in [−max_exponent, max_exponent].
+double RandomDouble(RandomStream& rng, int max_exponent) {
+  const double mantissa = 1.0 + rng.Uniform();
+  const int exponent =
+      static_cast<int>(std::floor(rng.Uniform() * (2 * max_exponent + 1))) - max_exponent;
+  const double v = std::ldexp(mantissa, exponent);
+  return rng.Uniform() < 0.5 ? -v : v;
+}
+
+bool ContainsLong(const Interval& a, long double v) {
+  return static_cast<long double>(a.lo()) <= v && v <= static_cast<long double>(a.hi());
+}
+
+bool ContainsLong(const ComplexInterval& a, LongComplex v) {
+  return ContainsLong(a.real(), v.real()) && ContainsLong(a.imag(), v.imag());
+}
+
+// A random interval around a random double, with relative width up to 2^-20.
+Interval RandomInterval(RandomStream& rng) {
+  const double c = RandomDouble(rng, 20);
+  return Interval::Around(c, std::abs(c) * std::ldexp(rng.Uniform(), -20));
+}
+
+double PointIn(const Interval& a, double t) {
+  return std::clamp(a.lo() + t * (a.hi() - a.lo()), a.lo(), a.hi());
+}
+
+TEST(Interval, PointProductsEncloseTheExactProduct) {
+  RandomStream rng(11, 1);
+  for (int trial = 0; trial < 100000; ++trial) {
+    const double a = RandomDouble(rng, 60);
+    const double b = RandomDouble(rng, 60);
+    const Interval product = Interval(a) * Interval(b);
+    const double p = a * b;
+    ASSERT_TRUE(product.Contains(p));
+    // a·b = p + e exactly (error-free transformation); lo − p and hi − p are exact too.
+    const double e = std::fma(a, b, -p);
+    ASSERT_LE(product.lo() - p, e) << a << " * " << b;
+    ASSERT_GE(product.hi() - p, e) << a << " * " << b;
+    ASSERT_TRUE(ContainsLong(product, static_cast<long double>(a) * b));
+    ASSERT_LT(product.lo(), product.hi());  // outward: never collapsed to the rounded value
+  }
+}
+
+TEST(Interval, PointQuotientsSumsAndDifferencesEncloseTheExactResult) {
+  RandomStream rng(12, 1);
+  for (int trial = 0; trial < 100000; ++trial) {
+    const double a = RandomDouble(rng, 60);
+    const double b = RandomDouble(rng, 60);
+    const Interval quotient = Interval(a) / Interval(b);
+    ASSERT_TRUE(quotient.Contains(a / b));
+    ASSERT_TRUE(ContainsLong(quotient, static_cast<long double>(a) / b)) << a << " / " << b;
+    // The remainder a − q·b is exact; its sign says on which side of q the exact quotient is.
+    const double q = a / b;
+    const double r = std::fma(-q, b, a);
+    if (r != 0 && (r > 0) == (b > 0)) {
+      ASSERT_LT(q, quotient.hi());
+    } else if (r != 0) {
+      ASSERT_GT(q, quotient.lo());
+    }
+
+    const double c = RandomDouble(rng, 4);
+    const double d = RandomDouble(rng, 4);
+    const Interval sum = Interval(c) + Interval(d);
+    const Interval difference = Interval(c) - Interval(d);
+    ASSERT_TRUE(ContainsLong(sum, static_cast<long double>(c) + d));  // exact in long double
+    ASSERT_TRUE(ContainsLong(difference, static_cast<long double>(c) - d));
+  }
+}
+
+TEST(Interval, ProductsAndQuotientsOfIntervalsEncloseEverySampledResult) {
+  RandomStream rng(13, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Interval a = RandomInterval(rng);
+    const Interval b = RandomInterval(rng);
+    const Interval product = a * b;
+    const Interval quotient = a / b;
+    for (int sample = 0; sample < 4; ++sample) {
+      const long double s = PointIn(a, rng.Uniform());
+      const long double t = PointIn(b, rng.Uniform());
+      ASSERT_TRUE(ContainsLong(product, s * t));
+      ASSERT_TRUE(ContainsLong(quotient, s / t));
+    }
+    ASSERT_TRUE(ContainsLong(product, static_cast<long double>(a.lo()) * b.hi()));
+  }
+}
+
+TEST(Interval, RoundsEveryComputedBoundOutward) {
+  const Interval tenth_plus_fifth = Interval(0.1) + Interval(0.2);
+  EXPECT_LT(tenth_plus_fifth.lo(), 0.1 + 0.2);
+  EXPECT_GT(tenth_plus_fifth.hi(), 0.1 + 0.2);
+  // Tight: one ulp either side of the rounded sum.
+  EXPECT_EQ(tenth_plus_fifth.lo(), std::nextafter(0.1 + 0.2, 0.0));
+  EXPECT_EQ(tenth_plus_fifth.hi(), std::nextafter(0.1 + 0.2, 1.0));
+  const Interval third = Interval(1.0) / Interval(3.0);
+  EXPECT_LT(static_cast<long double>(third.lo()) * 3.0L, 1.0L);
+  EXPECT_GT(static_cast<long double>(third.hi()) * 3.0L, 1.0L);
+  // Tight: two ulps around the rounded quotient.
+  EXPECT_EQ(third.lo(), std::nextafter(1.0 / 3.0, 0.0));
+  EXPECT_EQ(third.hi(), std::nextafter(1.0 / 3.0, 1.0));
+  // Underflow: the exact product 1e-400 > 0 is not lost.
+  const Interval tiny = Interval(1e-200) * Interval(1e-200);
+  EXPECT_LT(tiny.lo(), 0.0);
+  EXPECT_GT(tiny.hi(), 0.0);
+  // Overflow: the upper bound becomes +∞, the lower bound the largest double.
+  const Interval huge = Interval(1e200) * Interval(1e200);
+  EXPECT_EQ(huge.lo(), std::numeric_limits<double>::max());
+  EXPECT_EQ(huge.hi(), std::numeric_limits<double>::infinity());
+  // Around() rounds outward too.
+  const Interval around = Interval::Around(1.0, 1e-17);
+  EXPECT_LT(around.lo(), 1.0);
+  EXPECT_GT(around.hi(), 1.0);
+  // Squares of intervals containing 0 start at 0.
+  const Interval square = Sqr(Interval::FromBounds(-1.0, 2.0));
+  EXPECT_EQ(square.lo(), 0.0);
+  EXPECT_GE(square.hi(), 4.0);
+}
+
+TEST(Interval, DivisionByAnIntervalContainingZeroIsUnboundedAndNeverNaN) {
+  const Interval one_two = Interval::FromBounds(1.0, 2.0);
+  EXPECT_TRUE((one_two / Interval::FromBounds(-1.0, 1.0)).IsEntire());
+  EXPECT_TRUE((one_two / Interval::FromBounds(0.0, 1.0)).IsEntire());
+  EXPECT_TRUE((one_two / Interval(0.0)).IsEntire());
+  const Interval entire = Interval::Entire();
+  const Interval results[] = {entire * Interval(0.0), entire - entire, entire + entire,
+                              entire / entire,        entire * entire, entire / one_two,
+                              Interval(std::nan("")), Sqr(entire)};
+  for (const Interval& r : results) {
+    EXPECT_FALSE(std::isnan(r.lo()));
+    EXPECT_FALSE(std::isnan(r.hi()));
+    EXPECT_LE(r.lo(), r.hi());
+    EXPECT_FALSE(std::isnan(r.Midpoint()));
+  }
+  EXPECT_TRUE((entire * Interval(0.0)).Contains(0.0));
+  EXPECT_TRUE((entire - entire).IsEntire());
+  EXPECT_TRUE((entire / one_two).IsEntire());
+  EXPECT_EQ(entire.Midpoint(), 0.0);
+
+  const ComplexInterval z(Complex(1.0, 1.0));
+  const ComplexInterval around_zero = ComplexInterval::Around(Complex(0.1, -0.2), 0.5);
+  const ComplexInterval quotient = z / around_zero;
+  EXPECT_TRUE(quotient.IsEntire());
+  EXPECT_FALSE(quotient.IsBounded());
+  const ComplexInterval after = quotient * ComplexInterval(Complex(2.0, 3.0)) - z;
+  EXPECT_FALSE(std::isnan(after.real().lo()) || std::isnan(after.imag().hi()));
+  EXPECT_TRUE(after.Contains(Complex(1e300, -1e300)));
+  // A rectangle that avoids 0 divides to a bounded result even when one part contains 0.
+  const ComplexInterval off_axis = ComplexInterval::Around(Complex(0.0, 2.0), 0.5);
+  EXPECT_TRUE((z / off_axis).IsBounded());
+}
+
+TEST(ComplexInterval, ProductsAndQuotientsEncloseTheLongDoubleResults) {
+  RandomStream rng(14, 1);
+  auto random_rectangle = [&rng]() {
+    return ComplexInterval(RandomInterval(rng), RandomInterval(rng));
+  };
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Complex a(RandomDouble(rng, 30), RandomDouble(rng, 30));
+    const Complex b(RandomDouble(rng, 30), RandomDouble(rng, 30));
+    const LongComplex la(a.real(), a.imag());
+    const LongComplex lb(b.real(), b.imag());
+    const ComplexInterval product = ComplexInterval(a) * ComplexInterval(b);
+    const ComplexInterval quotient = ComplexInterval(a) / ComplexInterval(b);
+    ASSERT_TRUE(product.Contains(a * b));
+    ASSERT_TRUE(ContainsLong(product, la * lb));
+    ASSERT_TRUE(quotient.Contains(a / b)) << a << " / " << b;
+    ASSERT_TRUE(ContainsLong(quotient, la / lb)) << a << " / " << b;
+    ASSERT_TRUE((ComplexInterval(a) + ComplexInterval(b)).Contains(a + b));
+    ASSERT_TRUE((ComplexInterval(a) - ComplexInterval(b)).Contains(a - b));
+
+    const ComplexInterval x = random_rectangle();
+    const ComplexInterval y = random_rectangle();
+    const ComplexInterval xy = x * y;
+    const ComplexInterval x_over_y = x / y;
+    for (int sample = 0; sample < 4; ++sample) {
+      const LongComplex s(PointIn(x.real(), rng.Uniform()), PointIn(x.imag(), rng.Uniform()));
+      const LongComplex t(PointIn(y.real(), rng.Uniform()), PointIn(y.imag(), rng.Uniform()));
+      ASSERT_TRUE(ContainsLong(xy, s * t));
+      ASSERT_TRUE(ContainsLong(x_over_y, s / t));
+    }
+  }
+}
+
+TEST(ComplexInterval, HullIntersectionContainmentMidpointAndRadius) {
+  const ComplexInterval a = ComplexInterval::Around(Complex(1.0, 2.0), 0.5);
+  const ComplexInterval b = ComplexInterval::Around(Complex(1.4, 2.2), 0.5);
+  const ComplexInterval c = ComplexInterval::Around(Complex(3.0, 2.0), 0.5);
+  EXPECT_TRUE(a.Contains(Complex(1.25, 1.75)));
+  EXPECT_FALSE(a.Contains(Complex(1.6, 2.0)));
+  EXPECT_TRUE(Hull(a, c).Contains(a));
+  EXPECT_TRUE(Hull(a, c).Contains(c));
+  EXPECT_TRUE(Hull(a, c).Contains(Complex(2.0, 2.0)));
+  EXPECT_FALSE(a.DisjointFrom(b));
+  EXPECT_TRUE(a.DisjointFrom(c));
+  EXPECT_FALSE(Intersect(a, c).has_value());
+  const std::optional<ComplexInterval> ab = Intersect(a, b);
+  ASSERT_TRUE(ab.has_value());
+  EXPECT_TRUE(a.Contains(*ab));
+  EXPECT_TRUE(b.Contains(*ab));
+  EXPECT_TRUE(ab->Contains(Complex(1.2, 2.1)));
+  EXPECT_TRUE(a.InteriorContains(ComplexInterval::Around(Complex(1.0, 2.0), 0.25)));
+  EXPECT_FALSE(a.InteriorContains(a));
+  EXPECT_NEAR(a.Midpoint().real(), 1.0, 1e-15);
+  EXPECT_NEAR(a.Midpoint().imag(), 2.0, 1e-15);
+  EXPECT_GE(a.Radius(), 0.5);
+  EXPECT_TRUE(ComplexInterval::Around(a.Midpoint(), a.Radius()).Contains(a));
+  const ComplexInterval point(Complex(0.1, -0.3));
+  EXPECT_TRUE(point.Contains(Complex(0.1, -0.3)));
+  EXPECT_EQ(point.Radius(), 0.0);
+}
+
+TEST(ComplexInterval, RunsTheCompiledTapeAndEnclosesThePointEvaluations) {
+  const PolynomialSystem system = CyclicFamily(4);
+  const Evaluator evaluator(system);
+  const int n = evaluator.num_variables();
+  RandomStream rng(15, 1);
+  const VectorXc x = rng.ComplexNormalVector(n);
+  const VectorXc p = rng.ComplexNormalVector(evaluator.num_parameters());
+  std::vector<ComplexInterval> registers(
+      static_cast<std::size_t>(evaluator.jacobian_register_count()));
+  evaluator.InitializeJacobianRegisters<ComplexInterval>(registers);
+  std::vector<ComplexInterval> box(static_cast<std::size_t>(n)), pi;
+  for (int j = 0; j < p.size(); ++j) pi.emplace_back(p[j]);
+  for (int i = 0; i < n; ++i)
+    box[static_cast<std::size_t>(i)] = ComplexInterval::Around(x[i], 1e-3);
+  std::vector<ComplexInterval> f(static_cast<std::size_t>(n)),
+      jacobian(static_cast<std::size_t>(n * n));
+  evaluator.EvaluateWithJacobianGeneric(box.data(), pi.data(), f.data(), jacobian.data(),
+                                        registers.data());
+  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
+  VectorXc fy(n);
+  MatrixXc jy(n, n);
+  for (int sample = 0; sample < 50; ++sample) {
+    VectorXc y = x;
+    for (int i = 0; i < n; ++i) {
+      y[i] += Complex(2e-3 * (rng.Uniform() - 0.5), 2e-3 * (rng.Uniform() - 0.5));
+    }
+    evaluator.EvaluateWithJacobian(y.data(), p.data(), fy.data(), jy.data(), ws);
+    for (int i = 0; i < n; ++i) EXPECT_TRUE(f[static_cast<std::size_t>(i)].Contains(fy[i]));
+    for (int k = 0; k < n * n; ++k) {
+      EXPECT_TRUE(jacobian[static_cast<std::size_t>(k)].Contains(jy.data()[k]));
+    }
+  }
+}
+
+struct SolvedFamily {
+  PolynomialSystem system;
+  VectorXc parameters;
+  std::vector<VectorXc> solutions;
+};
+
+SolvedFamily SolveByMonodromy(PolynomialSystem system, std::uint64_t seed) {
+  SolvedFamily solved;
+  solved.system = std::move(system);
+  const Evaluator evaluator(solved.system);
+  RandomStream rng(seed, 99);
+  StartPair pair;
+  std::string why;
+  EXPECT_TRUE(MakeAffineStartPair(solved.system, evaluator, rng, &pair, &why)) << why;
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = 2;
+  MonodromySolver solver(solved.system, {}, options);
+  solver.Solve(pair.p, {pair.x}, {});
+  solved.parameters = pair.p;
+  for (int i = 0; i < solver.solutions().num_points(); ++i) {
+    solved.solutions.push_back(solver.solutions().point(i));
+  }
+  return solved;
+}
+
+// Solved once and shared by the tests below (monodromy takes about a second).
+const SolvedFamily& DenseQuadraticsSix() {
+  static const SolvedFamily solved = SolveByMonodromy(DenseQuadraticFamily(6), 1);
+  return solved;
+}
+
+void ExpectAllCertifiedAndDistinct(const SolvedFamily& solved, std::size_t expected_count) {
+  ASSERT_EQ(solved.solutions.size(), expected_count);
+  const Evaluator evaluator(solved.system);
+  const CertifySummary summary =
+      CertifySolutions(evaluator, solved.solutions, solved.parameters, CertifyOptions());
+  EXPECT_EQ(summary.total, static_cast<int>(expected_count));
+  EXPECT_EQ(summary.certified, static_cast<int>(expected_count)) << summary.BriefReport();
+  EXPECT_TRUE(summary.boxes_disjoint) << summary.BriefReport();
+  EXPECT_TRUE(summary.AllCertifiedDistinct());
+  for (std::size_t s = 0; s < summary.certificates.size(); ++s) {
+    const SolutionCertificate& c = summary.certificates[s];
+    EXPECT_TRUE(c.certified) << "solution " << s << ": " << c.reason;
+    if (!c.certified) continue;
+    const double scale = 1 + solved.solutions[s].cwiseAbs().maxCoeff();
+    EXPECT_LT(c.radius, 1e-10 * scale);
+    EXPECT_LT(c.input_distance, 1e-8 * scale);
+    EXPECT_LT(c.contraction, 1.0);
+    const std::vector<ComplexInterval> box = CertificateBox(c);
+    ASSERT_EQ(c.enclosure.size(), box.size());
+    for (std::size_t i = 0; i < box.size(); ++i) EXPECT_TRUE(box[i].Contains(c.enclosure[i]));
+  }
+}
+
+TEST(Certify, CertifiesAllSixtyFourSolutionsOfDenseQuadraticsSixWithDisjointBoxes) {
+  ExpectAllCertifiedAndDistinct(DenseQuadraticsSix(), 64);
+}
+
+TEST(Certify, CertifiesAllSeventySolutionsOfCyclicFiveWithDisjointBoxes) {
+  ExpectAllCertifiedAndDistinct(SolveByMonodromy(CyclicFamily(5), 2), 70);
+}
+
+// The solution of smallest ∞-norm, so that 1e-3 is large relative to it.
+std::size_t SmallestSolution(const SolvedFamily& solved) {
+  std::size_t best = 0;
+  for (std::size_t s = 1; s < solved.solutions.size(); ++s) {
+    if (solved.solutions[s].cwiseAbs().maxCoeff() < solved.solutions[best].cwiseAbs().maxCoeff()) {
+      best = s;
+    }
+  }
+  return best;
+}
+
+TEST(Certify, DoesNotCertifyASolutionPerturbedByOneThousandth) {
+  const SolvedFamily& solved = DenseQuadraticsSix();
+  ASSERT_FALSE(solved.solutions.empty());
+  const Evaluator evaluator(solved.system);
+  const VectorXc& exact = solved.solutions[SmallestSolution(solved)];
+  ASSERT_LT(exact.cwiseAbs().maxCoeff(), 100.0);
+  VectorXc perturbed = exact;
+  perturbed[2] += 1e-3;
+
+  const SolutionCertificate original =
+      CertifySolution(evaluator, exact, solved.parameters, CertifyOptions());
+  EXPECT_TRUE(original.certified) << original.reason;
+
+  // With Newton refinement: the zero found is 1e-3 away from the input.
+  const SolutionCertificate refined =
+      CertifySolution(evaluator, perturbed, solved.parameters, CertifyOptions());
+  EXPECT_FALSE(refined.certified);
+  EXPECT_NEAR(refined.input_distance, 1e-3, 1e-6);
+  EXPECT_NE(refined.reason.find("not an accurate solution"), std::string::npos) << refined.reason;
+
+  // Without refinement: the box around the input would have to be ~1e-2 wide.
+  CertifyOptions no_newton;
+  no_newton.newton_steps = 0;
+  const SolutionCertificate raw =
+      CertifySolution(evaluator, perturbed, solved.parameters, no_newton);
+  EXPECT_FALSE(raw.certified);
+  EXPECT_NE(raw.reason.find("wider than the error bound"), std::string::npos) << raw.reason;
+}
+
+TEST(Certify, ALooseErrorBoundCertifiesABoxAroundThePerturbedPointThatHoldsTheZero) {
+  const SolvedFamily& solved = DenseQuadraticsSix();
+  ASSERT_FALSE(solved.solutions.empty());
+  const Evaluator evaluator(solved.system);
+  const VectorXc& exact = solved.solutions[SmallestSolution(solved)];
+  VectorXc perturbed = exact;
+  perturbed[2] += 1e-5;
+  CertifyOptions options;
+  options.newton_steps = 0;
+  options.max_relative_error = 1e-2;
+  const SolutionCertificate c = CertifySolution(evaluator, perturbed, solved.parameters, options);
+  ASSERT_TRUE(c.certified) << c.reason;
+  EXPECT_EQ(c.center, perturbed);
+  EXPECT_GT(c.radius, 1e-5);
+  const std::vector<ComplexInterval> box = CertificateBox(c);
+  for (int i = 0; i < exact.size(); ++i) {
+    EXPECT_TRUE(box[static_cast<std::size_t>(i)].Contains(exact[i]));
+    EXPECT_TRUE(c.enclosure[static_cast<std::size_t>(i)].Contains(exact[i])) << i;
+  }
+}
+
+TEST(Certify, OneSolutionListedTwiceGivesOverlappingBoxes) {
+  const SolvedFamily& solved = DenseQuadraticsSix();
+  ASSERT_EQ(solved.solutions.size(), 64u);
+  std::vector<VectorXc> listed = solved.solutions;
+  VectorXc copy = listed[5];
+  copy[0] += Complex(1e-13, -1e-13);  // the same zero, approximated a little differently
+  listed.push_back(copy);
+  const Evaluator evaluator(solved.system);
+  const CertifySummary summary =
+      CertifySolutions(evaluator, listed, solved.parameters, CertifyOptions());
+  EXPECT_EQ(summary.certified, 65);
+  EXPECT_FALSE(summary.boxes_disjoint);
+  ASSERT_EQ(summary.overlapping.size(), 1u);
+  EXPECT_EQ(summary.overlapping[0], std::make_pair(5, 64));
+  EXPECT_FALSE(summary.AllCertifiedDistinct());
+}
+
+PolynomialSystem OneVariable(const char* equation) {
+  PolynomialSystem system;
+  system.variables = {"x"};
+  system.equations = {
+      *ParseExpression(equation, system.variables, system.parameters, *system.pool)};
+  return system;
+}
+
+TEST(Certify, CertifiesTheBoxAroundTheSquareRootOfTwo) {
+  const Evaluator evaluator(OneVariable("x^2 - 2"));
+  const VectorXc no_parameters(0);
+  const long double sqrt2 = std::sqrt(2.0L);
+  for (int newton_steps : {3, 0}) {
+    CertifyOptions options;
+    options.newton_steps = newton_steps;
+    const SolutionCertificate c =
+        CertifySolution(evaluator, VectorXc::Constant(1, 1.41421356), no_parameters, options);
+    ASSERT_TRUE(c.certified) << c.reason;
+    const ComplexInterval box = CertificateBox(c)[0];
+    EXPECT_TRUE(ContainsLong(box, LongComplex(sqrt2, 0.0L)));
+    EXPECT_TRUE(ContainsLong(c.enclosure[0], LongComplex(sqrt2, 0.0L)));
+    EXPECT_FALSE(box.Contains(Complex(-std::sqrt(2.0), 0.0)));
+    EXPECT_LE(c.radius, 1e-6);
+    if (newton_steps == 0) {
+      EXPECT_EQ(c.center[0], Complex(1.41421356));
+      EXPECT_GT(c.radius, static_cast<double>(sqrt2 - 1.41421356L));
+    } else {
+      EXPECT_LT(c.radius, 1e-13);
+    }
+  }
+  const SolutionCertificate negative =
+      CertifySolution(evaluator, VectorXc::Constant(1, Complex(-1.41421356, 1e-9)), no_parameters,
+                      CertifyOptions());
+  ASSERT_TRUE(negative.certified) << negative.reason;
+  EXPECT_TRUE(ContainsLong(CertificateBox(negative)[0], LongComplex(-sqrt2, 0.0L)));
+}
+
+TEST(Certify, DoesNotCertifyPointsFarFromAZeroOrSingularZeros) {
+  const Evaluator square_root(OneVariable("x^2 - 2"));
+  const VectorXc none(0);
+  for (int newton_steps : {0, 3}) {
+    CertifyOptions options;
+    options.newton_steps = newton_steps;
+    EXPECT_FALSE(CertifySolution(square_root, VectorXc::Constant(1, 5.0), none, options).certified);
+    EXPECT_FALSE(CertifySolution(square_root, VectorXc::Constant(1, 0.0), none, options).certified);
+  }
+  // A double zero: the Jacobian vanishes there.
+  const Evaluator double_root(OneVariable("x^2 - 2*x + 1"));
+  const SolutionCertificate c =
+      CertifySolution(double_root, VectorXc::Constant(1, 1.0), none, CertifyOptions());
+  EXPECT_FALSE(c.certified);
+  EXPECT_NE(c.reason.find("singular"), std::string::npos) << c.reason;
+  // Wrong sizes are reported, not crashed on.
+  EXPECT_FALSE(
+      CertifySolution(square_root, VectorXc::Constant(2, 1.0), none, CertifyOptions()).certified);
+}
+
+TEST(Certify, NeverCertifiesABoxThatHoldsTwoZeros) {
+  // From x = 0.1 the Newton step is ~10, so every box tried holds both ±sqrt(2): Krawczyk's
+  // test must fail even though the error bound allows such boxes.
+  const Evaluator evaluator(OneVariable("x^2 - 2"));
+  CertifyOptions options;
+  options.newton_steps = 0;
+  options.max_relative_error = 1e6;
+  const SolutionCertificate c =
+      CertifySolution(evaluator, VectorXc::Constant(1, 0.1), VectorXc(0), options);
+  EXPECT_FALSE(c.certified);
+  EXPECT_EQ(c.attempts, options.max_attempts);
+  EXPECT_GE(c.contraction, 1.0);
+  EXPECT_NE(c.reason.find("K(X) is not inside X"), std::string::npos) << c.reason;
+}
+
+TEST(CertifyOptions, ValidateNamesTheBadField) {
+  std::string why;
+  EXPECT_TRUE(CertifyOptions().Validate(&why));
+  CertifyOptions options;
+  options.max_attempts = 0;
+  EXPECT_FALSE(options.Validate(&why));
+  EXPECT_NE(why.find("max_attempts"), std::string::npos);
+  options = CertifyOptions();
+  options.initial_radius_factor = 0.5;
+  EXPECT_FALSE(options.Validate(&why));
+  EXPECT_NE(why.find("initial_radius_factor"), std::string::npos);
+  options = CertifyOptions();
+  options.max_relative_error = std::nan("");
+  EXPECT_FALSE(options.Validate(&why));
+  EXPECT_NE(why.find("max_relative_error"), std::string::npos);
+  const Evaluator evaluator(OneVariable("x^2 - 2"));
+  const SolutionCertificate c =
+      CertifySolution(evaluator, VectorXc::Constant(1, 1.4142135623730951), VectorXc(0), options);
+  EXPECT_FALSE(c.certified);
+  EXPECT_NE(c.reason.find("invalid options"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace synth

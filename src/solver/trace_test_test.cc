@@ -1,0 +1,92 @@
+#include "src/solver/trace_test.h"
+
+#include "src/core/random.h"
+#include "src/solver/start_pair.h"
+#include "src/solver/test_systems.h"
+
+#include <gtest/gtest.h>
+
+namespace synth {
+namespace {
+
+struct Solved {
+  PolynomialSystem system;
+  VectorXc base;
+  std::vector<VectorXc> points;
+};
+
+Solved SolveCompletely(PolynomialSystem system, std::uint64_t seed) {
+  Solved solved;
+  solved.system = std::move(system);
+  const Evaluator evaluator(solved.system);
+  RandomStream rng(seed, 99);
+  StartPair pair;
+  EXPECT_TRUE(MakeAffineStartPair(solved.system, evaluator, rng, &pair, nullptr));
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = 2;
+  MonodromySolver solver(solved.system, {}, options);
+  solver.Solve(pair.p, {pair.x}, {});
+  solved.base = pair.p;
+  for (int i = 0; i < solver.solutions().num_points(); ++i) {
+    solved.points.push_back(solver.solutions().point(i));
+  }
+  return solved;
+}
+
+TraceTestOptions Options(std::uint64_t seed) {
+  TraceTestOptions options;
+  options.seed = seed;
+  options.monodromy.seed = seed;
+  options.monodromy.threads = 2;
+  return options;
+}
+
+TEST(TraceTest, CertifiesTheCompleteDenseQuadraticSet) {
+  const Solved solved = SolveCompletely(DenseQuadraticFamily(6), 1);
+  ASSERT_EQ(solved.points.size(), 64u);
+  const TraceTestResult result = RunTraceTest(solved.system, solved.base, solved.points, Options(1));
+  EXPECT_TRUE(result.performed);
+  EXPECT_TRUE(result.passed) << "residual " << result.residual << " " << result.message;
+  EXPECT_LT(result.residual, 1e-10);
+  EXPECT_GT(result.other_solutions, 0);
+  std::printf("dense quadratic n=6: trace residual %.3g, %lld other solutions\n", result.residual,
+              static_cast<long long>(result.other_solutions));
+}
+
+TEST(TraceTest, FailsWhenAnyOneSolutionIsRemoved) {
+  const Solved solved = SolveCompletely(DenseQuadraticFamily(6), 2);
+  ASSERT_EQ(solved.points.size(), 64u);
+  RandomStream rng(2, 5);
+  for (int trial = 0; trial < 10; ++trial) {
+    std::vector<VectorXc> missing = solved.points;
+    const std::size_t removed = static_cast<std::size_t>(rng.Uniform() * missing.size());
+    missing.erase(missing.begin() + static_cast<std::ptrdiff_t>(removed));
+    const TraceTestResult result = RunTraceTest(solved.system, solved.base, missing, Options(10 + trial));
+    EXPECT_FALSE(result.passed) << "trial " << trial << " residual " << result.residual;
+    EXPECT_GT(result.residual, 1e-6) << "trial " << trial;
+  }
+}
+
+TEST(TraceTest, CertifiesCyclicFiveWithRandomAndOneParameterDirections) {
+  const Solved solved = SolveCompletely(CyclicFamily(5), 3);
+  ASSERT_EQ(solved.points.size(), 70u);
+  const TraceTestResult random = RunTraceTest(solved.system, solved.base, solved.points, Options(3));
+  EXPECT_TRUE(random.passed) << "residual " << random.residual << " " << random.message;
+  TraceTestOptions one = Options(4);
+  one.direction_parameters = {0};
+  const TraceTestResult single = RunTraceTest(solved.system, solved.base, solved.points, one);
+  EXPECT_TRUE(single.passed) << "residual " << single.residual << " " << single.message;
+  EXPECT_EQ(single.direction, "c0");
+  EXPECT_EQ(single.form, "random");
+  std::printf("cyclic-5: random direction residual %.3g (%lld others); direction c0 residual %.3g (%lld others)\n",
+              random.residual, static_cast<long long>(random.other_solutions), single.residual,
+              static_cast<long long>(single.other_solutions));
+
+  std::vector<VectorXc> missing = solved.points;
+  missing.pop_back();
+  EXPECT_FALSE(RunTraceTest(solved.system, solved.base, missing, one).passed);
+}
+
+}  // namespace
+}  // namespace synth
