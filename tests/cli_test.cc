@@ -214,5 +214,39 @@ TEST_F(CliTest, ARunKilledMidwayAndResumedFindsTheSameSolutions) {
             Column(reference + "/loops.csv", "recaptured"));
 }
 
+TEST_F(CliTest, CertifyAcceptsACompleteSetAndRejectsIncompleteOrDuplicatedOnes) {
+  const std::string path = DenseQuadraticFile(4);
+  const std::string out = (dir_ / "run").string();
+  const CommandResult solved = RunSynth("solve " + path + " --quiet --seed 1 --certify --out " + out);
+  ASSERT_EQ(solved.exit_code, 0) << solved.output;
+  Expected<std::string> summary = ReadTextFile(out + "/summary.json");
+  ASSERT_TRUE(summary.has_value());
+  EXPECT_NE(summary->find("\"passed\": true"), std::string::npos) << *summary;
+  EXPECT_NE(summary->find("\"certified_solutions\": 16"), std::string::npos) << *summary;
+
+  const CommandResult complete = RunSynth("certify " + out);
+  EXPECT_EQ(complete.exit_code, 0) << complete.output;
+  EXPECT_NE(complete.output.find("trace test: passed"), std::string::npos) << complete.output;
+
+  // The same set with its last solution removed, and with its first solution twice.
+  Expected<std::string> solutions = ReadTextFile(out + "/solutions.csv");
+  ASSERT_TRUE(solutions.has_value());
+  std::string text = *solutions;
+  text.pop_back();  // final newline
+  const std::string without_last = text.substr(0, text.rfind('\n') + 1);
+  const std::size_t first_row_end = solutions->find('\n', solutions->find('\n') + 1);
+  const std::string first_row = solutions->substr(solutions->find('\n') + 1,
+                                                  first_row_end - solutions->find('\n'));
+  const std::string missing = Write("missing.csv", without_last);
+  const std::string twice = Write("twice.csv", *solutions + first_row);
+  const std::string common = " --system " + out + "/system.yaml --parameters " + out + "/parameters.csv";
+  const CommandResult incomplete = RunSynth("certify" + common + " --solutions " + missing);
+  EXPECT_EQ(incomplete.exit_code, 3) << incomplete.output;
+  EXPECT_NE(incomplete.output.find("trace test: FAILED"), std::string::npos) << incomplete.output;
+  const CommandResult duplicated = RunSynth("certify" + common + " --solutions " + twice);
+  EXPECT_EQ(duplicated.exit_code, 2) << duplicated.output;
+  EXPECT_NE(duplicated.output.find("duplicates row 1"), std::string::npos) << duplicated.output;
+}
+
 }  // namespace
 }  // namespace synth
