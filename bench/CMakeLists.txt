@@ -1,5 +1,10 @@
 add_executable(tracker_bench tracker_bench.cc)
-target_link_libraries(tracker_bench PRIVATE synth_solver)
+target_link_libraries(tracker_bench PRIVATE synth_solver synth_mechanisms)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake AND TARGET synth_estimate)
   include(${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake)
+endif()
+
+if(TARGET synth_mechanisms)
+  add_executable(alt_monodromy alt_monodromy.cc)
+  target_link_libraries(alt_monodromy PRIVATE synth_mechanisms synth_estimate synth_solver)
 endif()
