@@ -5,6 +5,8 @@
 #include "src/io/system_file.h"
 #include "src/solver/test_systems.h"
 
+#include "tests/run_synth.h"
+
 #include <gtest/gtest.h>
 
 #include <signal.h>
@@ -24,23 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct CommandResult {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr together
-};
-
-CommandResult RunSynth(const std::string& arguments) {
-  const std::string command = std::string(SYNTH_BINARY) + " " + arguments + " 2>&1";
-  CommandResult result;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return result;
-}
+using synth::testing::CommandResult;
+using synth::testing::RunSynth;
 
 class CliTest : public ::testing::Test {
  protected:

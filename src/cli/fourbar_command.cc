@@ -57,12 +57,8 @@ bool SameFourBar(const FourBarLinkage& u, const FourBarLinkage& v, double tolera
 int FinishFourBar(const std::string& dir, const FourBarTask& task, const FourBarProblem& problem,
                   MonodromySolver& solver, MonodromyRunResult& result,
                   const MonodromyFlags& flags, const CertifyFlags& certify) {
-  CertificationResult certification;
-  const bool finished = result.summary.termination != MonodromyTermination::kInterrupted &&
-                        result.summary.termination != MonodromyTermination::kFailed;
-  if (certify.certify && finished) {
-    certification = CertifyRun(solver, flags, certify, dir, result);
-  }
+  const CertificationResult certification =
+      CertifyIfRequested(solver, flags, certify, dir, result);
   nlohmann::json summary =
       WriteMonodromyOutputs(dir, problem.system, solver, result, flags, &certification);
   const SolutionSet& set = solver.solutions();

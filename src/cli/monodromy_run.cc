@@ -347,6 +347,17 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
   return out;
 }
 
+CertificationResult CertifyIfRequested(MonodromySolver& solver, const MonodromyFlags& flags,
+                                       const CertifyFlags& certify, const std::string& directory,
+                                       MonodromyRunResult& result) {
+  const MonodromyTermination t = result.summary.termination;
+  if (!certify.certify || t == MonodromyTermination::kInterrupted ||
+      t == MonodromyTermination::kFailed) {
+    return {};
+  }
+  return CertifyRun(solver, flags, certify, directory, result);
+}
+
 void AddCertification(const std::string& directory, const CertificationResult& c,
                       nlohmann::json& summary) {
   nlohmann::json trace = {{"performed", c.trace.performed},

@@ -69,6 +69,12 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
                                const CertifyFlags& certify, const std::string& directory,
                                MonodromyRunResult& result);
 
+// CertifyRun when certification was asked for and monodromy finished (not interrupted, not
+// failed); otherwise a result with requested = false.
+CertificationResult CertifyIfRequested(MonodromySolver& solver, const MonodromyFlags& flags,
+                                       const CertifyFlags& certify, const std::string& directory,
+                                       MonodromyRunResult& result);
+
 // Adds the certification columns and summary fields; writes trace_loops.csv.
 void AddCertification(const std::string& directory, const CertificationResult& certification,
                       nlohmann::json& summary);

@@ -29,12 +29,8 @@ struct SolveArgs {
 int FinishSolve(const std::string& dir, const SystemFile& file, MonodromySolver& solver,
                 MonodromyRunResult& result, const MonodromyFlags& flags,
                 const CertifyFlags& certify) {
-  CertificationResult certification;
-  const bool finished = result.summary.termination != MonodromyTermination::kInterrupted &&
-                        result.summary.termination != MonodromyTermination::kFailed;
-  if (certify.certify && finished) {
-    certification = CertifyRun(solver, flags, certify, dir, result);
-  }
+  const CertificationResult certification =
+      CertifyIfRequested(solver, flags, certify, dir, result);
   nlohmann::json summary =
       WriteMonodromyOutputs(dir, file.system, solver, result, flags, &certification);
   summary["system"] = "system.yaml";
