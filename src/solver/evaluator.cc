@@ -1,15 +1,19 @@
 #include "src/solver/evaluator.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace synth {
 
-Evaluator::Evaluator(const PolynomialSystem& system)
+Evaluator::Evaluator(const PolynomialSystem& system) : Evaluator(system, ProgramOptions{}) {}
+
+Evaluator::Evaluator(const PolynomialSystem& system, const ProgramOptions& options)
     : num_variables_(system.num_variables()),
       num_parameters_(system.num_parameters()),
       num_equations_(system.num_equations()) {
   ExpressionPool& pool = *system.pool;
-  value_program_ = Program::Compile(pool, system.equations, num_variables_, num_parameters_);
+  value_program_ =
+      Program::Compile(pool, system.equations, num_variables_, num_parameters_, options);
 
   std::vector<ExprId> outputs(system.equations.begin(), system.equations.end());
   for (int j = 0; j < num_variables_; ++j) {
@@ -20,7 +24,7 @@ Evaluator::Evaluator(const PolynomialSystem& system)
       jacobian_positions_.push_back(j * num_equations_ + i);
     }
   }
-  jacobian_program_ = Program::Compile(pool, outputs, num_variables_, num_parameters_);
+  jacobian_program_ = Program::Compile(pool, outputs, num_variables_, num_parameters_, options);
 
   std::vector<ExprId> parameter_outputs;
   for (int j = 0; j < num_parameters_; ++j) {
@@ -33,7 +37,7 @@ Evaluator::Evaluator(const PolynomialSystem& system)
     }
   }
   parameter_program_ =
-      Program::Compile(pool, parameter_outputs, num_variables_, num_parameters_);
+      Program::Compile(pool, parameter_outputs, num_variables_, num_parameters_, options);
 }
 
 EvaluatorWorkspace Evaluator::MakeWorkspace() const {
@@ -45,14 +49,12 @@ EvaluatorWorkspace Evaluator::MakeWorkspace() const {
   ws.parameter_registers.resize(static_cast<std::size_t>(parameter_program_.num_registers()));
   parameter_program_.InitializeRegisters(std::span<Complex>(ws.parameter_registers));
   const std::size_t r = static_cast<std::size_t>(value_program_.num_registers());
-  ws.taylor_registers[1].resize(r * 2);
-  value_program_.InitializeTaylorRegisters<1>(ws.taylor_registers[1]);
-  ws.taylor_registers[2].resize(r * 3);
-  value_program_.InitializeTaylorRegisters<2>(ws.taylor_registers[2]);
-  ws.taylor_registers[3].resize(r * 4);
-  value_program_.InitializeTaylorRegisters<3>(ws.taylor_registers[3]);
   ws.taylor_registers[4].resize(r * 5);
   value_program_.InitializeTaylorRegisters<4>(ws.taylor_registers[4]);
+  // Room to align the series file to a cache line (4 complex values = 64 bytes).
+  ws.series_registers.assign(
+      static_cast<std::size_t>(value_program_.series_register_count()) * Program::kSeriesStride + 4,
+      Complex(0.0));
   return ws;
 }
 
@@ -81,36 +83,54 @@ void Evaluator::EvaluateParameterJacobian(const Complex* x, const Complex* p, Co
   }
 }
 
+namespace {
+
+Complex* AlignedSeries(EvaluatorWorkspace& ws) {
+  Complex* base = ws.series_registers.data();
+  const auto address = reinterpret_cast<std::uintptr_t>(base);
+  const std::uintptr_t misalignment = address % 64;
+  return misalignment == 0 ? base : base + (64 - misalignment) / sizeof(Complex);
+}
+
+}  // namespace
+
+void Evaluator::TaylorPredictorBegin(const Complex* x0, const Complex* p0, const Complex* dp,
+                                     Complex* out, EvaluatorWorkspace& ws,
+                                     Complex* value) const {
+  Complex* regs = AlignedSeries(ws);
+  value_program_.SeriesBegin(x0, p0, dp, regs, ws.series_initialized == regs);
+  ws.series_initialized = regs;
+  ws.series_pass = 1;
+  for (int i = 0; i < num_equations_; ++i) out[i] = value_program_.series_output(1, i, regs);
+  if (value) {
+    for (int i = 0; i < num_equations_; ++i) value[i] = value_program_.series_output(0, i, regs);
+  }
+}
+
+void Evaluator::TaylorPredictorNext(const Complex* x_k, Complex* out,
+                                    EvaluatorWorkspace& ws) const {
+  Complex* regs = AlignedSeries(ws);
+  const int pass = ++ws.series_pass;
+  value_program_.SeriesNext(pass, x_k, regs);
+  for (int i = 0; i < num_equations_; ++i) out[i] = value_program_.series_output(pass, i, regs);
+}
+
 void Evaluator::TaylorCoefficient(int order, const Complex* const* x_coefficients,
                                   const Complex* p0, const Complex* dp, Complex* out,
                                   EvaluatorWorkspace& ws) const {
+  if (order <= kMaxPredictorOrder) {
+    TaylorPredictorBegin(x_coefficients[0], p0, dp, out, ws);
+    for (int k = 1; k < order; ++k) TaylorPredictorNext(x_coefficients[k], out, ws);
+    return;
+  }
   // The order-`order` coefficient of x is unknown and taken as zero: F's coefficient of that
   // order is then exactly the right-hand side of J·x_order = -(that coefficient).
   const Complex* coefficients[kMaxTaylorOrder + 1] = {};
   for (int k = 0; k < order; ++k) coefficients[k] = x_coefficients[k];
   const auto outputs = value_program_.output_registers();
-  auto gather = [&](const std::vector<Complex>& regs, int stride) {
-    for (int i = 0; i < num_equations_; ++i) {
-      out[i] = regs[static_cast<std::size_t>(outputs[static_cast<std::size_t>(i)]) * stride + order];
-    }
-  };
-  switch (order) {
-    case 1:
-      value_program_.RunTaylor<1>(coefficients, p0, dp, ws.taylor_registers[1].data());
-      gather(ws.taylor_registers[1], 2);
-      break;
-    case 2:
-      value_program_.RunTaylor<2>(coefficients, p0, dp, ws.taylor_registers[2].data());
-      gather(ws.taylor_registers[2], 3);
-      break;
-    case 3:
-      value_program_.RunTaylor<3>(coefficients, p0, dp, ws.taylor_registers[3].data());
-      gather(ws.taylor_registers[3], 4);
-      break;
-    default:
-      value_program_.RunTaylor<4>(coefficients, p0, dp, ws.taylor_registers[4].data());
-      gather(ws.taylor_registers[4], 5);
-      break;
+  value_program_.RunTaylor<4>(coefficients, p0, dp, ws.taylor_registers[4].data());
+  for (int i = 0; i < num_equations_; ++i) {
+    out[i] = ws.taylor_registers[4][static_cast<std::size_t>(outputs[static_cast<std::size_t>(i)]) * 5 + 4];
   }
 }
 

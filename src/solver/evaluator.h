@@ -18,7 +18,12 @@ struct EvaluatorWorkspace {
   std::vector<Complex> value_registers;
   std::vector<Complex> jacobian_registers;
   std::vector<Complex> parameter_registers;
-  std::vector<Complex> taylor_registers[5];  // index K = series order 1..4
+  std::vector<Complex> taylor_registers[5];  // index K = series order; only K = 4 is used
+  // Incremental predictor passes (TaylorPredictorBegin/Next): the series register file
+  // (aligned to 64 bytes inside the vector at each call) and the last pass run.
+  std::vector<Complex> series_registers;
+  int series_pass = 0;
+  const Complex* series_initialized = nullptr;  // aligned file that SeriesBegin has set up
 };
 
 class Evaluator {
@@ -26,6 +31,7 @@ class Evaluator {
   static constexpr int kMaxTaylorOrder = 4;
 
   explicit Evaluator(const PolynomialSystem& system);
+  Evaluator(const PolynomialSystem& system, const ProgramOptions& options);
 
   int num_variables() const { return num_variables_; }
   int num_parameters() const { return num_parameters_; }
@@ -34,6 +40,8 @@ class Evaluator {
   int value_instructions() const { return value_program_.num_instructions(); }
   int jacobian_instructions() const { return jacobian_program_.num_instructions(); }
   int jacobian_nonzeros() const { return static_cast<int>(jacobian_positions_.size()); }
+  // Column-major positions (i + n·j) of the structurally nonzero entries of ∂F/∂x.
+  std::span<const int> jacobian_positions() const { return jacobian_positions_; }
 
   EvaluatorWorkspace MakeWorkspace() const;
 
@@ -47,9 +55,25 @@ class Evaluator {
                                  EvaluatorWorkspace& ws) const;
 
   // Coefficient of s^order in F(x0 + x1 s + ... + x_{order-1} s^{order-1}; p0 + dp s), with
-  // x_coefficients[k] the n entries of x_k (k < order). order in 1..kMaxTaylorOrder.
+  // x_coefficients[k] the n entries of x_k (k < order). order in 1..kMaxTaylorOrder. Orders up
+  // to kMaxPredictorOrder run the incremental passes below (order passes), order 4 the
+  // one-pass Program::RunTaylor<4>.
   void TaylorCoefficient(int order, const Complex* const* x_coefficients, const Complex* p0,
                          const Complex* dp, Complex* out, EvaluatorWorkspace& ws) const;
+
+  // The predictor's Taylor coefficients, one order per call, each pass reusing the previous
+  // ones (Program::SeriesBegin/SeriesNext). Along x(s) = x0 + x1 s + x2 s² + ...,
+  // p(s) = p0 + dp s:
+  //   TaylorPredictorBegin: out = [F]_1 with x1 taken as 0 (so J·x1 = −out);
+  //   TaylorPredictorNext(x_k): x_k is the coefficient just solved for; out = [F]_{k+1} with
+  //     x_{k+1} taken as 0. At most kMaxPredictorOrder − 1 calls after one Begin.
+  // Equivalent to TaylorCoefficient(k + 1, {x0, ..., x_k}, ...), at a fraction of the cost.
+  static constexpr int kMaxPredictorOrder = Program::kMaxSeriesPass;
+  // value, when not null, receives F(x0; p0) (coefficient 0 of the series, computed anyway).
+  void TaylorPredictorBegin(const Complex* x0, const Complex* p0, const Complex* dp,
+                            Complex* out, EvaluatorWorkspace& ws,
+                            Complex* value = nullptr) const;
+  void TaylorPredictorNext(const Complex* x_k, Complex* out, EvaluatorWorkspace& ws) const;
 
   // Generic-scalar evaluation of F and the Jacobian (for double-double or interval types).
   // registers must hold jacobian_register_count() values, initialised with

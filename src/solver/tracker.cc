@@ -52,6 +52,9 @@ bool TrackerOptions::Validate(std::string* why) const {
   if (max_refinement_iterations < 1) return fail("max_refinement_iterations", ">= 1");
   if (!(divergence_norm > 1)) return fail("divergence_norm", "> 1");
   if (!(max_condition > 1)) return fail("max_condition", "> 1");
+  if (!(noise_margin >= 0)) return fail("noise_margin", ">= 0");
+  if (!(noise_floor >= 0 && noise_floor < 1)) return fail("noise_floor", "in [0, 1)");
+  if (!(max_predictor_error > 0)) return fail("max_predictor_error", "> 0");
   return true;
 }
 
@@ -62,6 +65,7 @@ TrackerOptions TrackerOptions::Stricter() const {
   o.contraction_bound = contraction_bound * 0.5;
   o.corrector_tolerance = corrector_tolerance * 0.01;
   o.trust_region_fraction = trust_region_fraction * 0.5;
+  o.max_predictor_error = max_predictor_error * 0.1;
   o.max_steps = max_steps * 4;
   return o;
 }
@@ -70,26 +74,75 @@ Tracker::Tracker(const Evaluator& evaluator, TrackerOptions options)
     : evaluator_(evaluator),
       options_(options),
       eval_ws_(evaluator.MakeWorkspace()),
-      solver_(std::make_unique<DenseLuSolver>(evaluator.num_variables())),
       n_(evaluator.num_variables()) {
+  // Sparse columns first: the Jacobians of block-structured systems then fill in little.
+  auto lu = std::make_unique<DenseLuSolver>(n_);
+  if (evaluator.num_equations() == n_) {
+    lu->SetColumnOrder(DenseLuSolver::SparseColumnOrder(n_, evaluator.jacobian_positions()));
+  }
+  solver_ = std::move(lu);
   jacobian_.resize(n_, n_);
-  for (VectorXc* v : {&x_, &x_hat_, &f_, &dx_, &x1_, &x2_, &x3_, &weights_}) v->resize(n_);
+  for (VectorXc* v :
+       {&x_, &x_hat_, &f_, &residual_, &mu_update_, &dx_, &x1_, &x2_, &x3_, &pade_ratio_}) {
+    v->resize(n_);
+  }
+  weights_.setOnes(n_);
+  inverse_weights2_.setOnes(n_);
   for (VectorXc* v : {&p_, &p_step_, &dp_}) v->resize(evaluator.num_parameters());
 }
 
+namespace {
+
+// a / b for b ≠ 0 of moderate size, without the scaling and NaN recovery of the C99 complex
+// division (a library call).
+inline Complex Divide(Complex a, Complex b) {
+  const double d = b.real() * b.real() + b.imag() * b.imag();
+  return {(a.real() * b.real() + a.imag() * b.imag()) / d,
+          (a.imag() * b.real() - a.real() * b.imag()) / d};
+}
+
+}  // namespace
+
 double Tracker::WeightedNorm(const VectorXc& v) const {
-  double norm = 0.0;
-  for (int i = 0; i < n_; ++i) norm = std::max(norm, std::abs(v[i]) / weights_[i].real());
-  return norm;
+  // max_i |v_i| / w_i, with one square root (std::abs of a complex number is hypot: slow).
+  double norm2 = 0.0;
+  double poison = 0.0;  // becomes NaN when an entry is NaN or infinite (callers test isfinite)
+  for (int i = 0; i < n_; ++i) {
+    const double a = (v[i].real() * v[i].real() + v[i].imag() * v[i].imag()) *
+                     inverse_weights2_[i];
+    norm2 = a > norm2 ? a : norm2;
+    poison += a * 0.0;
+  }
+  return std::sqrt(norm2) + poison;
 }
 
 void Tracker::UpdateWeights(const VectorXc& x) {
-  for (int i = 0; i < n_; ++i) weights_[i] = std::max(1.0, std::abs(x[i]));
+  for (int i = 0; i < n_; ++i) {
+    const double m2 = x[i].real() * x[i].real() + x[i].imag() * x[i].imag();
+    const double w2 = m2 > 1.0 ? m2 : 1.0;
+    weights_[i] = std::sqrt(w2);
+    inverse_weights2_[i] = 1.0 / w2;
+  }
+}
+
+void Tracker::EvaluateJacobian(const VectorXc& x, const VectorXc& p) {
+  ++stats_.jacobian_evaluations;
+  evaluator_.EvaluateWithJacobian(x.data(), p.data(), f_.data(), jacobian_.data(), eval_ws_);
+}
+
+void Tracker::EvaluateResidual(const VectorXc& x, const VectorXc& p) {
+  ++stats_.evaluations;
+  evaluator_.Evaluate(x.data(), p.data(), f_.data(), eval_ws_);
+}
+
+bool Tracker::FactorJacobian() {
+  ++stats_.factorizations;
+  return solver_->Factor(jacobian_);
 }
 
 void Tracker::SolveNegated(const VectorXc& rhs, VectorXc& out) {
-  solver_->Solve(rhs, out);
-  out = -out;
+  ++stats_.solves;
+  solver_->SolveNegated(rhs, out);
 }
 
 RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance,
@@ -97,8 +150,8 @@ RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance,
   RefineResult result;
   UpdateWeights(x);
   for (int it = 0; it < max_iterations; ++it) {
-    evaluator_.EvaluateWithJacobian(x.data(), p.data(), f_.data(), jacobian_.data(), eval_ws_);
-    if (!solver_->Factor(jacobian_)) {
+    EvaluateJacobian(x, p);
+    if (!FactorJacobian()) {
       result.residual = f_.cwiseAbs().maxCoeff();
       result.condition = std::numeric_limits<double>::infinity();
       return result;
@@ -113,18 +166,19 @@ RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance,
       break;
     }
   }
-  evaluator_.EvaluateWithJacobian(x.data(), p.data(), f_.data(), jacobian_.data(), eval_ws_);
+  EvaluateJacobian(x, p);
   result.residual = f_.cwiseAbs().maxCoeff();
   // Condition of the scaled Jacobian R·J·W: columns weighted like the norm (W = diag of
   // max(1, |x_i|)), rows equilibrated. This measures the sensitivity of the solution in the
   // weighted norm the tracker uses, independent of the units of variables and equations.
   UpdateWeights(x);
-  for (int j = 0; j < n_; ++j) jacobian_.col(j) *= weights_[j].real();
+  for (int j = 0; j < n_; ++j) jacobian_.col(j) *= weights_[j];
   for (int i = 0; i < n_; ++i) {
-    const double row = jacobian_.row(i).cwiseAbs().maxCoeff();
-    if (row > 0) jacobian_.row(i) /= row;
+    double row2 = 0.0;
+    for (int j = 0; j < n_; ++j) row2 = std::max(row2, std::norm(jacobian_(i, j)));
+    if (row2 > 0) jacobian_.row(i) /= std::sqrt(row2);
   }
-  if (solver_->Factor(jacobian_)) {
+  if (FactorJacobian()) {
     const double rcond = solver_->ReciprocalCondition();
     result.condition = rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
   } else {
@@ -155,9 +209,8 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
     UpdateWeights(x_);
     bool ok = false;
     for (int it = 0; it < 3; ++it) {
-      evaluator_.EvaluateWithJacobian(x_.data(), p0.data(), f_.data(), jacobian_.data(),
-                                      eval_ws_);
-      if (!solver_->Factor(jacobian_)) break;
+      EvaluateJacobian(x_, p0);
+      if (!FactorJacobian()) break;
       SolveNegated(f_, dx_);
       const double update = WeightedNorm(dx_);
       if (!(update < 1e-4)) break;
@@ -173,15 +226,14 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       result.x = x_;
       return;
     }
-    evaluator_.EvaluateWithJacobian(x_.data(), p0.data(), f_.data(), jacobian_.data(), eval_ws_);
-    solver_->Factor(jacobian_);
+    EvaluateJacobian(x_, p0);
+    FactorJacobian();
   }
 
   double s = 0.0;
   double step = o.initial_step;
-  double omega = 0.0;  // Lipschitz estimate from the last accepted corrector
+  double omega = 0.0;  // Lipschitz estimate from the last corrector that measured it
   const double a = o.contraction_bound;
-  const Complex* coefficients[4] = {x_.data(), x1_.data(), x2_.data(), x3_.data()};
   bool first_step = true;
 
   while (true) {
@@ -189,22 +241,39 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       result.status = PathStatus::kTooManySteps;
       break;
     }
-    // Taylor coefficients of the path at (x, s), with the current factorization.
+    // Taylor coefficients of the path at (x, s), with the current factorization. Pass 1 also
+    // yields F(x) at no cost: the Newton update it gives is the accuracy μ of x (its error
+    // plus the rounding noise of one update), the scale below which update ratios mean
+    // nothing.
     p_ = p0 + s * dp_;
-    evaluator_.TaylorCoefficient(1, coefficients, p_.data(), dp_.data(), f_.data(), eval_ws_);
+    evaluator_.TaylorPredictorBegin(x_.data(), p_.data(), dp_.data(), f_.data(), eval_ws_,
+                                    residual_.data());
     SolveNegated(f_, x1_);
-    evaluator_.TaylorCoefficient(2, coefficients, p_.data(), dp_.data(), f_.data(), eval_ws_);
+    evaluator_.TaylorPredictorNext(x1_.data(), f_.data(), eval_ws_);
     SolveNegated(f_, x2_);
-    evaluator_.TaylorCoefficient(3, coefficients, p_.data(), dp_.data(), f_.data(), eval_ws_);
+    evaluator_.TaylorPredictorNext(x2_.data(), f_.data(), eval_ws_);
     SolveNegated(f_, x3_);
+    stats_.taylor_passes += 3;
+    // μ is needed only when an update ratio fails the contraction test; solved for then.
+    double noise = -1.0;
+    auto noise_level = [&]() {
+      if (noise < 0.0) {
+        SolveNegated(residual_, mu_update_);
+        const double mu = WeightedNorm(mu_update_);
+        noise = std::max(std::isfinite(mu) ? o.noise_margin * mu : 0.0,
+                         o.noise_floor * o.corrector_tolerance);
+      }
+      return noise;
+    };
 
     double pole = std::numeric_limits<double>::infinity();
     double x3_norm = 0.0;
     for (int i = 0; i < n_; ++i) {
-      const double a2 = std::abs(x2_[i]);
-      const double a3 = std::abs(x3_[i]);
-      x3_norm = std::max(x3_norm, a3 / weights_[i].real());
-      if (a3 > 0 && a2 > 1e-12 * weights_[i].real()) pole = std::min(pole, a2 / a3);
+      const double a2 = std::sqrt(std::norm(x2_[i]));
+      const double a3 = std::sqrt(std::norm(x3_[i]));
+      x3_norm = std::max(x3_norm, a3 / weights_[i]);
+      if (a3 > 0 && a2 > 1e-12 * weights_[i]) pole = std::min(pole, a2 / a3);
+      pade_ratio_[i] = a2 > 1e-12 * weights_[i] ? Divide(x3_[i], x2_[i]) : Complex(0.0);
     }
     if (first_step) {
       // A first step whose cubic term is about the corrector's comfortable error.
@@ -218,17 +287,19 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
     while (!accepted) {
       if (result.accepted_steps + result.rejected_steps >= o.max_steps) break;
       double ds = std::min(step, o.trust_region_fraction * pole);
+      if (ds < step) ++stats_.trust_region_steps;
       bool to_end = false;
       if (ds >= 1.0 - s) {
         ds = 1.0 - s;
         to_end = true;
       }
       if (ds < o.min_step) break;
-      // Padé(2,1) per coordinate; Taylor where the quadratic term vanishes.
+      // Padé(2,1) per coordinate, x + ds·(x1 + ds·x2 / (1 − ds·x3/x2)); Taylor where the
+      // quadratic term vanishes (pade_ratio_ = x3/x2, or 0 there).
       for (int i = 0; i < n_; ++i) {
         const Complex c2 = x2_[i];
-        if (std::abs(c2) > 1e-12 * weights_[i].real()) {
-          x_hat_[i] = x_[i] + ds * (x1_[i] + ds * c2 / (1.0 - ds * x3_[i] / c2));
+        if (pade_ratio_[i] != Complex(0.0)) {
+          x_hat_[i] = x_[i] + ds * (x1_[i] + ds * Divide(c2, 1.0 - ds * pade_ratio_[i]));
         } else {
           x_hat_[i] = x_[i] + ds * (x1_[i] + ds * (c2 + ds * x3_[i]));
         }
@@ -240,27 +311,41 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
         p_step_ = p0 + s_next * dp_;
       }
 
-      evaluator_.EvaluateWithJacobian(x_hat_.data(), p_step_.data(), f_.data(), jacobian_.data(),
-                                      eval_ws_);
-      bool ok = solver_->Factor(jacobian_);
+      // Corrector. Update 0: Newton with the Jacobian at the prediction. Update 1: Newton
+      // again with the Jacobian re-evaluated (refresh_jacobian) or the chord step. Further
+      // updates: chord steps with the last factorization.
+      EvaluateJacobian(x_hat_, p_step_);
+      bool ok = FactorJacobian();
       double n0 = 0.0;
       double theta = 0.0;
       if (ok) {
         SolveNegated(f_, dx_);
+        ++stats_.corrector_iterations;
         n0 = WeightedNorm(dx_);
         x_hat_ += dx_;
         ok = std::isfinite(n0);
       }
       double previous = n0;
+      bool theta_measured = false;
       bool converged = false;
+      bool contraction_failed = false;
       // The corrected point must be accurate well below the next predictor error target,
       // which shrinks with the nonlinearity ω; otherwise the error carried into the next step
       // dominates its predictor error and the step size collapses.
       double tolerance = o.corrector_tolerance;
       int max_iterations = o.max_corrector_iterations;
       for (int it = 1; ok && it < max_iterations; ++it) {
-        evaluator_.Evaluate(x_hat_.data(), p_step_.data(), f_.data(), eval_ws_);
+        if (it == 1 && o.refresh_jacobian) {
+          EvaluateJacobian(x_hat_, p_step_);
+          if (!FactorJacobian()) {
+            ok = false;
+            break;
+          }
+        } else {
+          EvaluateResidual(x_hat_, p_step_);
+        }
         SolveNegated(f_, dx_);
+        ++stats_.corrector_iterations;
         const double update = WeightedNorm(dx_);
         x_hat_ += dx_;
         if (!std::isfinite(update)) {
@@ -268,20 +353,29 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
           break;
         }
         const double ratio = previous > 0 ? update / previous : 0.0;
+        // Approximate-zero test: contraction by at least a at every iteration. Only the part
+        // of the update above the rounding noise of x (noise_margin·μ) counts: a prediction
+        // accurate to the noise level gives updates whose ratio is rounding. (The factorization
+        // used for μ is the current one, at a point within the step of x: good enough for a
+        // noise scale.)
+        const bool contracts = update <= a * previous || update <= 1e-14;
         if (it == 1) {
           theta = ratio;
-          if (n0 > 1e-11 && theta > 0) {
-            const double omega_estimate = 2.0 * theta / n0;
-            const double needed = 1e-3 * 0.5 * a / omega_estimate;
+          // A second update at the rounding noise says nothing about ω.
+          theta_measured = update > o.corrector_tolerance || update > 10.0 * noise_level();
+          if (theta_measured && theta > 0) {
+            const double needed = 1e-3 * 0.5 * a / (2.0 * theta / n0);
             if (needed < tolerance) {
-              tolerance = std::max(needed, 1e-14);
+              // Not below what rounding allows at this point.
+              tolerance = std::max({needed, noise_level(), 1e-14});
               max_iterations = o.max_corrector_iterations + 3;
             }
           }
         }
-        // Approximate-zero test: contraction by at least a at every iteration.
-        if (ratio > a && update > 1e-14) {
+        if (!contracts && update > a * previous + noise_level()) {
           ok = false;
+          ++stats_.rejected_contraction;
+          contraction_failed = true;
           break;
         }
         if (update <= tolerance) {
@@ -292,6 +386,8 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       }
       if (!ok || !converged) {
         ++result.rejected_steps;
+        if (!ok && !contraction_failed) ++stats_.rejected_singular;
+        if (ok) ++stats_.rejected_unconverged;
         step = ds * 0.5;
         // The factorization now belongs to a rejected point; the Taylor coefficients at
         // (x, s) are still valid, so the next prediction reuses them.
@@ -304,18 +400,30 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       x_ = x_hat_;
       s = s_next;
       UpdateWeights(x_);
-      // Below ~1e-11 the first update is rounding noise and so is θ: no curvature information.
-      omega = n0 > 1e-11 ? 2.0 * theta / n0 : 0.0;
-      // Predictor error target: the corrector contracts comfortably (θ ≈ a/2) and converges to
-      // the tolerance within its iterations (chord Newton: error ~ ω^(k-1) n0^k).
-      double target = 1e-2;
+      if (theta_measured) omega = n0 > 0 ? 2.0 * theta / n0 : 0.0;
+      // Predictor error target: the corrector contracts comfortably (θ ≈ a/4) and converges to
+      // the tolerance within its iterations.
+      double target = o.max_predictor_error;
       if (omega > 0) {
         const int k = o.max_corrector_iterations;
-        target = std::min({target, 0.5 * a / omega,
-                           std::pow(o.corrector_tolerance / std::pow(omega, k - 1), 1.0 / k)});
+        const double t2 = 0.5 * a / omega;
+        // Chord Newton: update k−1 ~ ω^(k−1) n0^k. With the refreshed Jacobian, updates 1 and
+        // 2 are (nearly) Newton steps: update 2 ~ (ω/2)³ n0⁴, reached one iteration early.
+        const double t3 =
+            o.refresh_jacobian
+                ? std::pow(o.corrector_tolerance * std::pow(2.0 / omega, 3), 0.25)
+                : std::pow(o.corrector_tolerance / std::pow(omega, k - 1), 1.0 / k);
+        if (target <= t2 && target <= t3) ++stats_.target_cap;
+        else if (t2 <= t3) ++stats_.target_contraction;
+        else ++stats_.target_convergence;
+        target = std::min({target, t2, t3});
+      } else {
+        ++stats_.target_cap;
       }
       double factor = o.max_step_growth;
-      if (n0 > 0) factor = std::min(factor, 0.9 * std::pow(target / n0, 0.25));
+      if (n0 > 0 && theta_measured) {
+        factor = std::min(factor, 0.9 * std::pow(target / n0, 0.25));
+      }
       factor = std::max(factor, 0.5);
       step = std::min(1.0, ds * factor);
       if (to_end) break;
@@ -326,7 +434,12 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
                           : PathStatus::kStepSizeTooSmall;
       break;
     }
-    if (WeightedNorm(x_) > o.divergence_norm || !std::isfinite(x_.cwiseAbs().maxCoeff())) {
+    // Diverging: a coordinate beyond divergence_norm (the weighted norm of x itself is at most
+    // 1 with weights max(1, |x_i|)), or not finite.
+    const double bound2 = o.divergence_norm * o.divergence_norm;
+    bool bounded = true;
+    for (int i = 0; i < n_; ++i) bounded = bounded && std::norm(x_[i]) <= bound2;  // NaN: false
+    if (!bounded) {
       result.status = PathStatus::kDiverged;
       break;
     }
