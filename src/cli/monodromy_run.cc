@@ -322,8 +322,19 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
       std::fprintf(stderr, "trace test (round %d): %zu solutions, searching the other solutions W'\n",
                    out.rounds + 1, points.size());
     }
-    out.trace = RunTraceTest(solver.system(), solver.base_parameters(), points, options, {},
-                             &InterruptFlag());
+    // The search for W' can be long: report each of its loops like the main run's.
+    MonodromyCallbacks other_callbacks;
+    if (!flags.quiet) {
+      other_callbacks.on_loop = [](const LoopRecord& r, const SolutionSet&) {
+        std::fprintf(stderr, "trace test W' loop %d: known %lld (+%lld), recaptured %lld/%lld\n",
+                     r.loop, static_cast<long long>(r.known_after),
+                     static_cast<long long>(r.new_classes), static_cast<long long>(r.recaptured),
+                     static_cast<long long>(r.started));
+        return true;
+      };
+    }
+    out.trace = RunTraceTest(solver.system(), solver.base_parameters(), points, options,
+                             other_callbacks, &InterruptFlag());
     ++out.rounds;
     if (!flags.quiet) {
       std::fprintf(stderr, "trace test (round %d): %s, residual %.3g, %lld other solutions%s%s\n",
