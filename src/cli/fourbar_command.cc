@@ -182,22 +182,10 @@ int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags,
     return kExitBadInput;
   }
   const FourBarProblem problem = BuildFourBarProblem(VariantOf(*task));
-  const std::string checkpoint_path = (fs::path(dir) / kCheckpointFile).string();
-  std::string fingerprint;
-  Expected<MonodromyState> state = ReadCheckpoint(checkpoint_path, &fingerprint);
-  if (!state) {
-    PrintErrors(state.error());
-    return kExitBadInput;
-  }
-  if (fingerprint != CheckpointFingerprint(problem.system, flags.seed)) {
-    std::fprintf(stderr, "%s: checkpoint does not belong to this run\n", checkpoint_path.c_str());
-    return kExitBadInput;
-  }
+  const std::optional<MonodromyState> state = LoadCheckpoint(dir, problem.system, flags.seed);
+  if (!state) return kExitBadInput;
   MonodromySolver solver(problem.system, problem.symmetries, flags.ToOptions());
-  std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", dir.c_str(),
-               state->representatives.size(), state->loops.size());
-  MonodromyRunResult result =
-      RunMonodromy(solver, flags, dir, state->base_parameters, {}, &*state);
+  MonodromyRunResult result = ResumeRun(solver, flags, dir, *state);
   return FinishFourBar(dir, *task, problem, solver, result, flags, certify);
 }
 

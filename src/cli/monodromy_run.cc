@@ -229,6 +229,30 @@ bool WriteSummary(const std::string& directory, const nlohmann::json& summary) {
   return WriteOutput(directory, "summary.json", summary.dump(2) + "\n");
 }
 
+std::optional<MonodromyState> LoadCheckpoint(const std::string& directory,
+                                             const PolynomialSystem& system, std::uint64_t seed) {
+  const std::string path = (std::filesystem::path(directory) / kCheckpointFile).string();
+  std::string fingerprint;
+  Expected<MonodromyState> state = ReadCheckpoint(path, &fingerprint);
+  if (!state) {
+    PrintErrors(state.error());
+    return std::nullopt;
+  }
+  if (fingerprint != CheckpointFingerprint(system, seed)) {
+    std::fprintf(stderr, "%s: checkpoint does not belong to this run (%s)\n", path.c_str(),
+                 fingerprint.c_str());
+    return std::nullopt;
+  }
+  return std::move(*state);
+}
+
+MonodromyRunResult ResumeRun(MonodromySolver& solver, const MonodromyFlags& flags,
+                             const std::string& directory, const MonodromyState& state) {
+  std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", directory.c_str(),
+               state.representatives.size(), state.loops.size());
+  return RunMonodromy(solver, flags, directory, state.base_parameters, {}, &state);
+}
+
 int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification) {
   switch (summary.termination) {
     case MonodromyTermination::kInterrupted: return kExitInterrupted;

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,15 @@ bool WriteSummary(const std::string& directory, const nlohmann::json& summary);
 int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification = nullptr);
 
 inline constexpr const char* kCheckpointFile = "checkpoint.txt";
+
+// Reads DIR/checkpoint.txt and checks that it belongs to `system` and `seed`; prints why and
+// returns nullopt otherwise.
+std::optional<MonodromyState> LoadCheckpoint(const std::string& directory,
+                                             const PolynomialSystem& system, std::uint64_t seed);
+
+// Resumes `solver` from `state` (printing what is resumed) and returns the run's result.
+MonodromyRunResult ResumeRun(MonodromySolver& solver, const MonodromyFlags& flags,
+                             const std::string& directory, const MonodromyState& state);
 std::string CheckpointFingerprint(const PolynomialSystem& system, std::uint64_t seed);
 
 }  // namespace synth::cli

@@ -105,6 +105,7 @@ struct ResumeArgs {
   std::string directory;
   int threads = -1;
   bool quiet = false;
+  double time_limit = 0;
 };
 
 int RunResume(const ResumeArgs& args) {
@@ -125,6 +126,7 @@ int RunResume(const ResumeArgs& args) {
     MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
     if (args.threads >= 0) flags.threads = args.threads;
     flags.quiet = args.quiet;
+    flags.time_limit = args.time_limit;
     return ResumeFourBar(dir, flags,
                          CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), true));
   }
@@ -136,28 +138,16 @@ int RunResume(const ResumeArgs& args) {
   MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
   if (args.threads >= 0) flags.threads = args.threads;
   flags.quiet = args.quiet;
+  flags.time_limit = args.time_limit;
   Expected<SystemFile> file = ReadSystemFile((fs::path(dir) / "system.yaml").string());
   if (!file) {
     PrintErrors(file.error());
     return kExitBadInput;
   }
-  const std::string checkpoint_path = (fs::path(dir) / kCheckpointFile).string();
-  std::string fingerprint;
-  Expected<MonodromyState> state = ReadCheckpoint(checkpoint_path, &fingerprint);
-  if (!state) {
-    PrintErrors(state.error());
-    return kExitBadInput;
-  }
-  if (fingerprint != CheckpointFingerprint(file->system, flags.seed)) {
-    std::fprintf(stderr, "%s: checkpoint does not belong to this run (%s)\n",
-                 checkpoint_path.c_str(), fingerprint.c_str());
-    return kExitBadInput;
-  }
+  const std::optional<MonodromyState> state = LoadCheckpoint(dir, file->system, flags.seed);
+  if (!state) return kExitBadInput;
   MonodromySolver solver(file->system, file->symmetries, flags.ToOptions());
-  std::fprintf(stderr, "resuming %s: %zu classes known, %zu loops done\n", dir.c_str(),
-               state->representatives.size(), state->loops.size());
-  MonodromyRunResult result =
-      RunMonodromy(solver, flags, dir, state->base_parameters, {}, &*state);
+  MonodromyRunResult result = ResumeRun(solver, flags, dir, *state);
   const CertifyFlags certify =
       CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false);
   return FinishSolve(dir, *file, solver, result, flags, certify);
@@ -182,6 +172,10 @@ Command RegisterResume(CLI::App& app) {
   sub->add_option("DIR", args->directory, "Output directory of the run")->required();
   sub->add_option("--threads", args->threads, "Worker threads (default: as the run was started)");
   sub->add_flag("--quiet", args->quiet, "No progress output");
+  sub->add_option("--time-limit", args->time_limit,
+                  "Stop once the run's total wall time (all sessions) reaches SEC; the original "
+                  "limit is not carried over (0 = none)")
+      ->check(CLI::NonNegativeNumber);
   return [args, sub]() { return sub->parsed() ? RunResume(*args) : -1; };
 }
 
