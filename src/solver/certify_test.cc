@@ -262,35 +262,9 @@ TEST(ComplexInterval, RunsTheCompiledTapeAndEnclosesThePointEvaluations) {
   }
 }
 
-struct SolvedFamily {
-  PolynomialSystem system;
-  VectorXc parameters;
-  std::vector<VectorXc> solutions;
-};
-
-SolvedFamily SolveByMonodromy(PolynomialSystem system, std::uint64_t seed) {
-  SolvedFamily solved;
-  solved.system = std::move(system);
-  const Evaluator evaluator(solved.system);
-  RandomStream rng(seed, 99);
-  StartPair pair;
-  std::string why;
-  EXPECT_TRUE(MakeAffineStartPair(solved.system, evaluator, rng, &pair, &why)) << why;
-  MonodromyOptions options;
-  options.seed = seed;
-  options.threads = 2;
-  MonodromySolver solver(solved.system, {}, options);
-  solver.Solve(pair.p, {pair.x}, {});
-  solved.parameters = pair.p;
-  for (int i = 0; i < solver.solutions().num_points(); ++i) {
-    solved.solutions.push_back(solver.solutions().point(i));
-  }
-  return solved;
-}
-
 // Solved once and shared by the tests below (monodromy takes about a second).
 const SolvedFamily& DenseQuadraticsSix() {
-  static const SolvedFamily solved = SolveByMonodromy(DenseQuadraticFamily(6), 1);
+  static const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(6), 1);
   return solved;
 }
 
@@ -322,7 +296,7 @@ TEST(Certify, CertifiesAllSixtyFourSolutionsOfDenseQuadraticsSixWithDisjointBoxe
 }
 
 TEST(Certify, CertifiesAllSeventySolutionsOfCyclicFiveWithDisjointBoxes) {
-  ExpectAllCertifiedAndDistinct(SolveByMonodromy(CyclicFamily(5), 2), 70);
+  ExpectAllCertifiedAndDistinct(SolveFamilyByMonodromy(CyclicFamily(5), 2), 70);
 }
 
 // The solution of smallest ∞-norm, so that 1e-3 is large relative to it.

@@ -171,51 +171,7 @@ int CompactRegisters(std::vector<TapeInstruction>& code, std::vector<std::int32_
 // Full-order series evaluation (coefficients 0..kMaxSeriesPass, stride kSeriesStride) of
 // x-free instructions.
 void RunFreeSeries(const std::vector<TapeInstruction>& code, Complex* registers) {
-  constexpr int kStride = Program::kSeriesStride;
-  constexpr int K = kStride - 1;
-  for (const TapeInstruction& in : code) {
-    Complex* d = registers + static_cast<std::ptrdiff_t>(in.dst) * kStride;
-    const Complex* a = registers + static_cast<std::ptrdiff_t>(in.a) * kStride;
-    const Complex* b = registers + static_cast<std::ptrdiff_t>(in.b) * kStride;
-    const Complex* c =
-        in.c >= 0 ? registers + static_cast<std::ptrdiff_t>(in.c) * kStride : nullptr;
-    switch (in.op) {
-      case TapeOp::kAdd:
-        for (int k = 0; k <= K; ++k) d[k] = a[k] + b[k];
-        break;
-      case TapeOp::kSub:
-        for (int k = 0; k <= K; ++k) d[k] = a[k] - b[k];
-        break;
-      case TapeOp::kNeg:
-        for (int k = 0; k <= K; ++k) d[k] = -a[k];
-        break;
-      case TapeOp::kCopy:
-        for (int k = 0; k <= K; ++k) d[k] = a[k];
-        break;
-      case TapeOp::kMul:
-      case TapeOp::kMulAdd:
-      case TapeOp::kMulSub:
-      case TapeOp::kMulRsub:
-        for (int k = 0; k <= K; ++k) {
-          Complex sum = 0.0;
-          for (int i = 0; i <= k; ++i) sum += TapeMul(a[i], b[k - i]);
-          if (in.op == TapeOp::kMulAdd) sum = c[k] + sum;
-          else if (in.op == TapeOp::kMulSub) sum = c[k] - sum;
-          else if (in.op == TapeOp::kMulRsub) sum = sum - c[k];
-          d[k] = sum;
-        }
-        break;
-      case TapeOp::kDiv: {
-        const Complex inv = 1.0 / b[0];
-        for (int k = 0; k <= K; ++k) {
-          Complex sum = a[k];
-          for (int i = 1; i <= k; ++i) sum -= TapeMul(b[i], d[k - i]);
-          d[k] = TapeMul(sum, inv);
-        }
-        break;
-      }
-    }
-  }
+  RunSeriesCode<Program::kSeriesStride - 1>(code, registers);
 }
 
 }  // namespace

@@ -199,25 +199,16 @@ class Program {
   std::vector<SeriesInstruction> series_code_;      // x-dependent instructions
 };
 
+// Runs `code` over series registers of K + 1 coefficients each (register r holds
+// registers[r*(K+1) + 0..K]): the truncated power-series arithmetic of the Taylor mode.
 template <int K>
-void Program::RunTaylor(const Complex* const* x_coefficients, const Complex* p0,
-                        const Complex* dp, Complex* registers) const {
+void RunSeriesCode(std::span<const TapeInstruction> code, Complex* registers) {
   constexpr int kStride = K + 1;
-  for (int i = 0; i < num_variables_; ++i) {
-    Complex* r = registers + i * kStride;
-    for (int k = 0; k <= K; ++k) r[k] = x_coefficients[k] ? x_coefficients[k][i] : Complex(0.0);
-  }
-  for (int j = 0; j < num_parameters_; ++j) {
-    Complex* r = registers + (num_variables_ + j) * kStride;
-    r[0] = p0[j];
-    if constexpr (K >= 1) r[1] = dp[j];
-    for (int k = 2; k <= K; ++k) r[k] = 0.0;
-  }
-  for (const TapeInstruction& in : code_) {
-    Complex* d = registers + in.dst * kStride;
-    const Complex* a = registers + in.a * kStride;
-    const Complex* b = registers + in.b * kStride;
-    const Complex* c = in.c >= 0 ? registers + in.c * kStride : nullptr;
+  for (const TapeInstruction& in : code) {
+    Complex* d = registers + static_cast<std::ptrdiff_t>(in.dst) * kStride;
+    const Complex* a = registers + static_cast<std::ptrdiff_t>(in.a) * kStride;
+    const Complex* b = registers + static_cast<std::ptrdiff_t>(in.b) * kStride;
+    const Complex* c = in.c >= 0 ? registers + static_cast<std::ptrdiff_t>(in.c) * kStride : nullptr;
     switch (in.op) {
       case TapeOp::kAdd:
         for (int k = 0; k <= K; ++k) d[k] = a[k] + b[k];
@@ -245,8 +236,8 @@ void Program::RunTaylor(const Complex* const* x_coefficients, const Complex* p0,
         const Complex inv = 1.0 / b[0];
         for (int k = 0; k <= K; ++k) {
           Complex sum = a[k];
-          for (int i = 1; i <= k; ++i) sum -= b[i] * d[k - i];
-          d[k] = sum * inv;
+          for (int i = 1; i <= k; ++i) sum -= TapeMul(b[i], d[k - i]);
+          d[k] = TapeMul(sum, inv);
         }
         break;
       }
@@ -258,6 +249,23 @@ void Program::RunTaylor(const Complex* const* x_coefficients, const Complex* p0,
         break;
     }
   }
+}
+
+template <int K>
+void Program::RunTaylor(const Complex* const* x_coefficients, const Complex* p0,
+                        const Complex* dp, Complex* registers) const {
+  constexpr int kStride = K + 1;
+  for (int i = 0; i < num_variables_; ++i) {
+    Complex* r = registers + i * kStride;
+    for (int k = 0; k <= K; ++k) r[k] = x_coefficients[k] ? x_coefficients[k][i] : Complex(0.0);
+  }
+  for (int j = 0; j < num_parameters_; ++j) {
+    Complex* r = registers + (num_variables_ + j) * kStride;
+    r[0] = p0[j];
+    if constexpr (K >= 1) r[1] = dp[j];
+    for (int k = 2; k <= K; ++k) r[k] = 0.0;
+  }
+  RunSeriesCode<K>(code_, registers);
 }
 
 }  // namespace synth

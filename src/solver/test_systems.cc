@@ -1,5 +1,8 @@
 #include "src/solver/test_systems.h"
 
+#include "src/solver/evaluator.h"
+#include "src/solver/start_pair.h"
+
 #include <algorithm>
 
 namespace synth {
@@ -120,6 +123,29 @@ PolynomialSystem SparseChainFamily(int n) {
     system.equations.push_back(eq);
   }
   return system;
+}
+
+SolvedFamily SolveFamilyByMonodromy(PolynomialSystem system, std::uint64_t seed, int threads) {
+  SolvedFamily solved;
+  solved.system = std::move(system);
+  const Evaluator evaluator(solved.system);
+  RandomStream rng(seed, 99);
+  StartPair pair;
+  if (!MakeAffineStartPair(solved.system, evaluator, rng, &pair, nullptr)) {
+    solved.summary.termination = MonodromyTermination::kFailed;
+    solved.summary.message = "no start pair";
+    return solved;
+  }
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = threads;
+  MonodromySolver solver(solved.system, {}, options);
+  solved.summary = solver.Solve(pair.p, {pair.x}, {});
+  solved.parameters = pair.p;
+  for (int i = 0; i < solver.solutions().num_points(); ++i) {
+    solved.solutions.push_back(solver.solutions().point(i));
+  }
+  return solved;
 }
 
 }  // namespace synth

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "src/core/random.h"
+#include "src/solver/monodromy.h"
 #include "src/solver/system.h"
 
 #include <vector>
@@ -28,5 +29,15 @@ PolynomialSystem CyclicFamily(int n);
 // A sparse system with 24 unknowns for benchmarks: a chain of bilinear couplings
 // x_i x_{i+1} + a_i x_i^2 + b_i = 0 closed cyclically, with random-coefficient parameters.
 PolynomialSystem SparseChainFamily(int n);
+
+// A family solved completely from an automatic start pair (MakeAffineStartPair) by
+// monodromy with default options: the base parameters and every solution point found.
+struct SolvedFamily {
+  PolynomialSystem system;
+  VectorXc parameters;
+  std::vector<VectorXc> solutions;
+  MonodromySummary summary;
+};
+SolvedFamily SolveFamilyByMonodromy(PolynomialSystem system, std::uint64_t seed, int threads = 2);
 
 }  // namespace synth

@@ -9,31 +9,6 @@
 namespace synth {
 namespace {
 
-struct Solved {
-  PolynomialSystem system;
-  VectorXc base;
-  std::vector<VectorXc> points;
-};
-
-Solved SolveCompletely(PolynomialSystem system, std::uint64_t seed) {
-  Solved solved;
-  solved.system = std::move(system);
-  const Evaluator evaluator(solved.system);
-  RandomStream rng(seed, 99);
-  StartPair pair;
-  EXPECT_TRUE(MakeAffineStartPair(solved.system, evaluator, rng, &pair, nullptr));
-  MonodromyOptions options;
-  options.seed = seed;
-  options.threads = 2;
-  MonodromySolver solver(solved.system, {}, options);
-  solver.Solve(pair.p, {pair.x}, {});
-  solved.base = pair.p;
-  for (int i = 0; i < solver.solutions().num_points(); ++i) {
-    solved.points.push_back(solver.solutions().point(i));
-  }
-  return solved;
-}
-
 TraceTestOptions Options(std::uint64_t seed) {
   TraceTestOptions options;
   options.seed = seed;
@@ -43,9 +18,9 @@ TraceTestOptions Options(std::uint64_t seed) {
 }
 
 TEST(TraceTest, CertifiesTheCompleteDenseQuadraticSet) {
-  const Solved solved = SolveCompletely(DenseQuadraticFamily(6), 1);
-  ASSERT_EQ(solved.points.size(), 64u);
-  const TraceTestResult result = RunTraceTest(solved.system, solved.base, solved.points, Options(1));
+  const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(6), 1);
+  ASSERT_EQ(solved.solutions.size(), 64u);
+  const TraceTestResult result = RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(1));
   EXPECT_TRUE(result.performed);
   EXPECT_TRUE(result.passed) << "residual " << result.residual << " " << result.message;
   EXPECT_LT(result.residual, 1e-10);
@@ -55,27 +30,27 @@ TEST(TraceTest, CertifiesTheCompleteDenseQuadraticSet) {
 }
 
 TEST(TraceTest, FailsWhenAnyOneSolutionIsRemoved) {
-  const Solved solved = SolveCompletely(DenseQuadraticFamily(6), 2);
-  ASSERT_EQ(solved.points.size(), 64u);
+  const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(6), 2);
+  ASSERT_EQ(solved.solutions.size(), 64u);
   RandomStream rng(2, 5);
   for (int trial = 0; trial < 10; ++trial) {
-    std::vector<VectorXc> missing = solved.points;
+    std::vector<VectorXc> missing = solved.solutions;
     const std::size_t removed = static_cast<std::size_t>(rng.Uniform() * missing.size());
     missing.erase(missing.begin() + static_cast<std::ptrdiff_t>(removed));
-    const TraceTestResult result = RunTraceTest(solved.system, solved.base, missing, Options(10 + trial));
+    const TraceTestResult result = RunTraceTest(solved.system, solved.parameters, missing, Options(10 + trial));
     EXPECT_FALSE(result.passed) << "trial " << trial << " residual " << result.residual;
     EXPECT_GT(result.residual, 1e-6) << "trial " << trial;
   }
 }
 
 TEST(TraceTest, CertifiesCyclicFiveWithRandomAndOneParameterDirections) {
-  const Solved solved = SolveCompletely(CyclicFamily(5), 3);
-  ASSERT_EQ(solved.points.size(), 70u);
-  const TraceTestResult random = RunTraceTest(solved.system, solved.base, solved.points, Options(3));
+  const SolvedFamily solved = SolveFamilyByMonodromy(CyclicFamily(5), 3);
+  ASSERT_EQ(solved.solutions.size(), 70u);
+  const TraceTestResult random = RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(3));
   EXPECT_TRUE(random.passed) << "residual " << random.residual << " " << random.message;
   TraceTestOptions one = Options(4);
   one.direction_parameters = {0};
-  const TraceTestResult single = RunTraceTest(solved.system, solved.base, solved.points, one);
+  const TraceTestResult single = RunTraceTest(solved.system, solved.parameters, solved.solutions, one);
   EXPECT_TRUE(single.passed) << "residual " << single.residual << " " << single.message;
   EXPECT_EQ(single.direction, "c0");
   EXPECT_EQ(single.form, "random");
@@ -83,9 +58,9 @@ TEST(TraceTest, CertifiesCyclicFiveWithRandomAndOneParameterDirections) {
               random.residual, static_cast<long long>(random.other_solutions), single.residual,
               static_cast<long long>(single.other_solutions));
 
-  std::vector<VectorXc> missing = solved.points;
+  std::vector<VectorXc> missing = solved.solutions;
   missing.pop_back();
-  EXPECT_FALSE(RunTraceTest(solved.system, solved.base, missing, one).passed);
+  EXPECT_FALSE(RunTraceTest(solved.system, solved.parameters, missing, one).passed);
 }
 
 }  // namespace
