@@ -29,8 +29,8 @@ if(SYNTH_BUILD_TESTS)
   include(GoogleTest)
 endif()
 
-# Module libraries in dependency order: each may use only those above it.
-set(SYNTH_MODULES core solver estimate io mechanisms cli CACHE STRING "Modules to build")
+# Module libraries in dependency order: each may use only those before it.
+set(SYNTH_MODULES core solver estimate io mechanisms refine analysis cli)
 foreach(module ${SYNTH_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})

@@ -5,6 +5,6 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake AND TARGET syn
 endif()
 
 if(TARGET synth_mechanisms)
-  add_executable(alt_monodromy alt_monodromy.cc)
-  target_link_libraries(alt_monodromy PRIVATE synth_mechanisms synth_estimate synth_solver)
+  add_executable(mechanism_monodromy mechanism_monodromy.cc)
+  target_link_libraries(mechanism_monodromy PRIVATE synth_mechanisms synth_estimate synth_solver)
 endif()

@@ -3,15 +3,18 @@
 // one solve), everything measured in the same run (thread CPU time). A second table lists the
 // work per path (from TrackerStats) and the cost of each component at a typical point.
 //
-//   build/bench/tracker_bench [--paths N] [--seed S] [--only dense|sparse|fourbar]
+//   build/bench/tracker_bench [--paths N] [--seed S] [--only dense|sparse|fourbar|watt1]
 //       [--set field=value,...] [--variant NAME:field=value,...]...
 //
 // --set changes TrackerOptions fields for every run; each --variant adds a further option set
 // tracked on the same paths, interleaved in blocks of 16 paths with the others so that a noisy
-// machine loads all alike (for tuning). Environment: TRACKER_BENCH_DETAIL=1 prints each failed
+// machine loads all alike (for tuning). The Watt I rows (6, 7 and 8 poses) run twice in the same
+// way, with dense LU and with the block solver of their block-arrow Jacobians ("(dense)",
+// "(block)"); the component costs (LU, solve) are those of the row's solver. Environment: TRACKER_BENCH_DETAIL=1 prints each failed
 // path and a table of step-control counters; TRACKER_BENCH_PATH=k tracks only path k.
 #include "src/core/random.h"
 #include "src/mechanisms/fourbar.h"
+#include "src/mechanisms/watt1.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/linear_solver.h"
 #include "src/solver/test_systems.h"
@@ -20,6 +23,7 @@
 #include <algorithm>
 #include <ctime>
 #include <cstdio>
+#include <memory>
 #include <cstdlib>
 #include <cstring>
 #include <string>
@@ -58,13 +62,14 @@ struct Components {
 };
 
 // Costs at a typical point (an endpoint): F; F and the Jacobian; LU; one solve; the
-// predictor's Taylor passes (three orders, as the tracker runs them, without the solves).
+// predictor's Taylor passes (three orders, as the tracker runs them, without the solves). The
+// linear solver is the one the tracker picks for `solver`.
 Components MeasureComponents(const Evaluator& evaluator, const VectorXc& x, const VectorXc& p,
-                             const VectorXc& dp) {
+                             const VectorXc& dp, LinearSolverType solver) {
   EvaluatorWorkspace ws = evaluator.MakeWorkspace();
   const int n = evaluator.num_variables();
-  DenseLuSolver lu(n);  // with the column order the tracker uses
-  lu.SetColumnOrder(DenseLuSolver::SparseColumnOrder(n, evaluator.jacobian_positions()));
+  const std::unique_ptr<LinearSolver> linear = MakeLinearSolver(evaluator, solver);
+  LinearSolver& lu = *linear;
   VectorXc f(n), dx(n), x1 = VectorXc::Constant(n, 0.1), x2 = VectorXc::Constant(n, 0.01);
   MatrixXc jac(n, n);
   evaluator.EvaluateWithJacobian(x.data(), p.data(), f.data(), jac.data(), ws);
@@ -143,15 +148,27 @@ bool SetOption(TrackerOptions& o, const std::string& key, double v) {
   return true;
 }
 
+// Tracks the jobs with every option set (g_options and each --variant), once per linear solver
+// in `solvers` (named with the suffix " (dense)" or " (block)" when there are several).
 std::vector<Report> RunJobs(const std::string& name, const Evaluator& evaluator,
-                            const std::vector<Job>& jobs) {
-  std::vector<TrackerOptions> option_sets = {g_options};
-  std::vector<std::string> names = {name};
-  for (const Variant& v : g_variants) {
-    TrackerOptions o = g_options;
-    for (const auto& [key, value] : v.overrides) SetOption(o, key, value);
-    option_sets.push_back(o);
-    names.push_back(name + " [" + v.name + "]");
+                            const std::vector<Job>& jobs,
+                            const std::vector<LinearSolverType>& solvers = {
+                                LinearSolverType::kAuto}) {
+  std::vector<TrackerOptions> option_sets;
+  std::vector<std::string> names;
+  for (const LinearSolverType solver : solvers) {
+    const std::string solver_name =
+        solvers.size() > 1 ? name + " (" + std::string(ToString(solver)) + ")" : name;
+    TrackerOptions base = g_options;
+    base.linear_solver = solver;
+    option_sets.push_back(base);
+    names.push_back(solver_name);
+    for (const Variant& v : g_variants) {
+      TrackerOptions o = base;
+      for (const auto& [key, value] : v.overrides) SetOption(o, key, value);
+      option_sets.push_back(o);
+      names.push_back(solver_name + " [" + v.name + "]");
+    }
   }
   const std::size_t nv = option_sets.size();
   std::vector<Tracker> trackers;
@@ -191,10 +208,13 @@ std::vector<Report> RunJobs(const std::string& name, const Evaluator& evaluator,
       seconds[v] += Seconds(t0, Clock::now());
     }
   }
-  const Components components =
-      MeasureComponents(evaluator, sample_x, sample->p1, VectorXc(sample->p1 - sample->p0));
   for (std::size_t v = 0; v < nv; ++v) {
     Report& report = reports[v];
+    const Components components =
+        v == 0 || option_sets[v].linear_solver != option_sets[v - 1].linear_solver
+            ? MeasureComponents(evaluator, sample_x, sample->p1, VectorXc(sample->p1 - sample->p0),
+                                option_sets[v].linear_solver)
+            : reports[v - 1].components;
     report.name = names[v];
     report.unknowns = evaluator.num_variables();
     report.stats = trackers[v].stats();
@@ -256,6 +276,23 @@ std::vector<Report> FourBarNinePoint(int paths, std::uint64_t seed) {
   return RunJobs("four-bar nine-point", evaluator, jobs);
 }
 
+// Watt I six-bar: six poses with both ground pivots given (50 unknowns, 19 parameters), seven
+// poses with A given (60, 20), eight poses (70, 21). Each path from a fresh start pair
+// (MakeWatt1StartPair) to the parameters of another one, so that both ends are generic
+// instances of the family (R_j away from 0); tracked with dense LU and with the block solver.
+std::vector<Report> Watt1Poses(Watt1Variant variant, const std::string& name, int paths,
+                               std::uint64_t seed, std::uint64_t stream) {
+  const Watt1Problem problem = BuildWatt1Problem(variant);
+  const Evaluator evaluator(problem.system);
+  RandomStream rng(seed, stream);
+  std::vector<Job> jobs;
+  for (int k = 0; k < paths; ++k) {
+    const StartPair start = MakeWatt1StartPair(variant, rng);
+    jobs.push_back({start.x, start.p, MakeWatt1StartPair(variant, rng).p});
+  }
+  return RunJobs(name, evaluator, jobs, {LinearSolverType::kDense, LinearSolverType::kBlock});
+}
+
 }  // namespace
 }  // namespace synth
 
@@ -303,6 +340,14 @@ int main(int argc, char** argv) {
   if (only.empty() || only == "dense") append(synth::DenseQuadratic(10, paths, seed));
   if (only.empty() || only == "sparse") append(synth::SparseChain(24, paths, seed));
   if (only.empty() || only == "fourbar") append(synth::FourBarNinePoint(paths, seed));
+  if (only.empty() || only == "watt1") {
+    append(synth::Watt1Poses(synth::Watt1Variant::kSixPosesPivotsAB, "Watt I six poses", paths,
+                             seed, 4));
+    append(synth::Watt1Poses(synth::Watt1Variant::kSevenPosesPivotA, "Watt I seven poses", paths,
+                             seed, 5));
+    append(
+        synth::Watt1Poses(synth::Watt1Variant::kEightPoses, "Watt I eight poses", paths, seed, 6));
+  }
   std::printf(
       "| system | unknowns | paths | failures | paths/s | accepted steps/path | rejected "
       "steps/path | µs/path | µs (eval+Jacobian+LU+solve) | ratio |\n");

@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   cmake g++ make
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev
+  libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev libceres-dev
 )
 if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=DEBIAN_FRONTEND "$0" "$@"

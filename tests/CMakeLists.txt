@@ -5,9 +5,33 @@ if(TARGET cli_test)
   add_dependencies(cli_test synth)
 endif()
 
-synth_add_test(NAME fourbar_cli_test SRCS fourbar_cli_test.cc DEPS synth_io LABELS integration)
+synth_add_test(NAME fourbar_cli_test SRCS fourbar_cli_test.cc DEPS synth_io synth_mechanisms
+               LABELS integration)
 if(TARGET fourbar_cli_test)
   target_compile_definitions(fourbar_cli_test PRIVATE SYNTH_BINARY="$<TARGET_FILE:synth>"
                                                       SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(fourbar_cli_test synth)
+endif()
+
+synth_add_test(NAME watt1_cli_test SRCS watt1_cli_test.cc DEPS synth_io LABELS integration)
+if(TARGET watt1_cli_test)
+  target_compile_definitions(watt1_cli_test PRIVATE SYNTH_BINARY="$<TARGET_FILE:synth>"
+                                                    SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(watt1_cli_test synth)
+endif()
+
+find_package(tinyxml2 REQUIRED)
+synth_add_test(NAME draw_cli_test SRCS draw_cli_test.cc
+               DEPS synth_io synth_mechanisms tinyxml2::tinyxml2 LABELS integration)
+if(TARGET draw_cli_test)
+  target_compile_definitions(draw_cli_test PRIVATE SYNTH_BINARY="$<TARGET_FILE:synth>")
+  add_dependencies(draw_cli_test synth)
+endif()
+
+synth_add_test(NAME warm_start_cli_test SRCS warm_start_cli_test.cc
+               DEPS synth_io synth_mechanisms LABELS integration)
+if(TARGET warm_start_cli_test)
+  target_compile_definitions(warm_start_cli_test PRIVATE SYNTH_BINARY="$<TARGET_FILE:synth>"
+                                                         SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(warm_start_cli_test synth)
 endif()

@@ -18,7 +18,8 @@ int main(int argc, char** argv) {
   std::vector<synth::cli::Command> commands = {
       synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
       synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app),
-      synth::cli::RegisterFourBar(app), synth::cli::RegisterCertify(app)};
+      synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app), synth::cli::RegisterCertify(app),
+      synth::cli::RegisterDraw(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -122,11 +122,15 @@ int RunResume(const ResumeArgs& args) {
     std::fprintf(stderr, "%s: not a synth run description\n", run_path.c_str());
     return kExitBadInput;
   }
-  if (run["command"] == "fourbar") {
+  if (run["command"] == "fourbar" || run["command"] == "watt1") {
     MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
     if (args.threads >= 0) flags.threads = args.threads;
     flags.quiet = args.quiet;
     flags.time_limit = args.time_limit;
+    if (run["command"] == "watt1") {
+      return ResumeWatt1(
+          dir, flags, CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false));
+    }
     return ResumeFourBar(dir, flags,
                          CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), true));
   }

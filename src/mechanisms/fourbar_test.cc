@@ -1,6 +1,7 @@
 #include "src/mechanisms/fourbar.h"
 
 #include "src/core/random.h"
+#include "src/mechanisms/mechanism_test_util.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/program.h"
 #include "src/solver/tracker.h"
@@ -22,46 +23,14 @@ constexpr FourBarVariant kAllVariants[] = {FourBarVariant::kNinePoint,
                                            FourBarVariant::kSevenPointPivotA,
                                            FourBarVariant::kFivePointPivotsAB};
 
-double Residual(const Evaluator& evaluator, const VectorXc& x, const VectorXc& p) {
-  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
-  VectorXc f(evaluator.num_equations());
-  evaluator.Evaluate(x.data(), p.data(), f.data(), ws);
-  return f.cwiseAbs().maxCoeff();
-}
+using test_util::InverseCondition;
+using test_util::Jacobian;
+using test_util::RelativeDistance;
+using test_util::Residual;
 
-MatrixXc Jacobian(const Evaluator& evaluator, const VectorXc& x, const VectorXc& p) {
-  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
-  VectorXc f(evaluator.num_equations());
-  MatrixXc jacobian(evaluator.num_equations(), evaluator.num_variables());
-  evaluator.EvaluateWithJacobian(x.data(), p.data(), f.data(), jacobian.data(), ws);
-  return jacobian;
-}
-
-// σ_min/σ_max of the Jacobian.
-double InverseCondition(const Evaluator& evaluator, const VectorXc& x, const VectorXc& p) {
-  const Eigen::JacobiSVD<MatrixXc> svd(Jacobian(evaluator, x, p));
-  const Eigen::VectorXd& s = svd.singularValues();
-  return s[s.size() - 1] / s[0];
-}
-
-// Applies a symmetry by compiling its images into a program and running it.
 VectorXc Apply(const FourBarProblem& problem, const SymmetryMap& map, const VectorXc& x,
                const VectorXc& p) {
-  const PolynomialSystem& system = problem.system;
-  const Program program =
-      Program::Compile(*system.pool, map.images, system.num_variables(), system.num_parameters());
-  std::vector<Complex> registers(static_cast<std::size_t>(program.num_registers()));
-  program.InitializeRegisters(std::span<Complex>(registers));
-  program.Run(x.data(), p.data(), registers.data());
-  VectorXc image(system.num_variables());
-  for (int i = 0; i < image.size(); ++i) {
-    image[i] = registers[static_cast<std::size_t>(program.output_registers()[i])];
-  }
-  return image;
-}
-
-double RelativeDistance(const VectorXc& u, const VectorXc& v) {
-  return (u - v).norm() / (1.0 + u.norm());
+  return test_util::ApplySymmetry(problem.system, map, x, p);
 }
 
 // A crank-rocker (crank 0.7, ground 2.23, coupler 1.93, rocker 1.50): the crank turns fully.

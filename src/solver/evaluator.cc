@@ -38,6 +38,13 @@ Evaluator::Evaluator(const PolynomialSystem& system, const ProgramOptions& optio
   }
   parameter_program_ =
       Program::Compile(pool, parameter_outputs, num_variables_, num_parameters_, options);
+
+  if (!system.block_structure.empty()) {
+    if (CheckBlockStructure(system.block_structure, num_equations_, num_variables_,
+                            jacobian_positions_, &block_structure_error_)) {
+      block_structure_ = system.block_structure;
+    }
+  }
 }
 
 EvaluatorWorkspace Evaluator::MakeWorkspace() const {

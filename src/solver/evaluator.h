@@ -10,6 +10,7 @@
 #include "src/solver/program.h"
 #include "src/solver/system.h"
 
+#include <string>
 #include <vector>
 
 namespace synth {
@@ -42,6 +43,11 @@ class Evaluator {
   int jacobian_nonzeros() const { return static_cast<int>(jacobian_positions_.size()); }
   // Column-major positions (i + n·j) of the structurally nonzero entries of ∂F/∂x.
   std::span<const int> jacobian_positions() const { return jacobian_positions_; }
+  // The block structure the system declares, when its Jacobian pattern satisfies it (checked
+  // once, here: CheckBlockStructure); empty otherwise. block_structure_error() says why a
+  // declared structure was dropped (empty when none was declared or it holds).
+  const BlockStructure& block_structure() const { return block_structure_; }
+  const std::string& block_structure_error() const { return block_structure_error_; }
 
   EvaluatorWorkspace MakeWorkspace() const;
 
@@ -104,6 +110,8 @@ class Evaluator {
   Program parameter_program_;  // outputs: structurally nonzero ∂F/∂p entries
   std::vector<int> jacobian_positions_;   // column-major positions of those entries
   std::vector<int> parameter_positions_;
+  BlockStructure block_structure_;
+  std::string block_structure_error_;
 };
 
 }  // namespace synth

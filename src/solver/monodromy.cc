@@ -20,23 +20,31 @@ double SecondsSince(Clock::time_point t0) {
 }
 
 constexpr MonodromyTermination kAllTerminations[] = {
-    MonodromyTermination::kNotRun,     MonodromyTermination::kStaleLoops,
+    MonodromyTermination::kNotRun,      MonodromyTermination::kStaleLoops,
     MonodromyTermination::kTargetCount, MonodromyTermination::kStoppedByRule,
-    MonodromyTermination::kTimeLimit,  MonodromyTermination::kInterrupted,
-    MonodromyTermination::kMaxLoops,   MonodromyTermination::kFailed};
+    MonodromyTermination::kTimeLimit,   MonodromyTermination::kInterrupted,
+    MonodromyTermination::kMaxLoops,    MonodromyTermination::kFailed};
 
 }  // namespace
 
 std::string_view ToString(MonodromyTermination termination) {
   switch (termination) {
-    case MonodromyTermination::kNotRun: return "not_run";
-    case MonodromyTermination::kStaleLoops: return "stale_loops";
-    case MonodromyTermination::kTargetCount: return "target_count";
-    case MonodromyTermination::kStoppedByRule: return "coverage";
-    case MonodromyTermination::kTimeLimit: return "time_limit";
-    case MonodromyTermination::kInterrupted: return "interrupted";
-    case MonodromyTermination::kMaxLoops: return "max_loops";
-    case MonodromyTermination::kFailed: return "failed";
+    case MonodromyTermination::kNotRun:
+      return "not_run";
+    case MonodromyTermination::kStaleLoops:
+      return "stale_loops";
+    case MonodromyTermination::kTargetCount:
+      return "target_count";
+    case MonodromyTermination::kStoppedByRule:
+      return "coverage";
+    case MonodromyTermination::kTimeLimit:
+      return "time_limit";
+    case MonodromyTermination::kInterrupted:
+      return "interrupted";
+    case MonodromyTermination::kMaxLoops:
+      return "max_loops";
+    case MonodromyTermination::kFailed:
+      return "failed";
   }
   return "unknown";
 }
@@ -105,10 +113,7 @@ void TrackLoop(Tracker& tracker, const VectorXc& start, const VectorXc& base, co
 
 MonodromySolver::MonodromySolver(const PolynomialSystem& system,
                                  std::vector<SymmetryMap> symmetries, MonodromyOptions options)
-    : system_(system),
-      symmetries_(std::move(symmetries)),
-      options_(options),
-      evaluator_(system_) {
+    : system_(system), symmetries_(std::move(symmetries)), options_(options), evaluator_(system_) {
   options_.tracker.max_condition = options_.max_condition;
 }
 
@@ -164,8 +169,9 @@ MonodromySummary MonodromySolver::Solve(const VectorXc& base_parameters,
     VectorXc x = start;
     const RefineResult refined = tracker.Refine(x, base_, 1e-13, 10);
     if (!refined.converged || !(refined.condition <= options_.max_condition)) continue;
-    if (solutions_->FindPoint(x) >= 0) continue;
-    solutions_->InsertClass(x, base_);
+    const double accuracy = AccuracyFromCondition(refined.condition);
+    if (solutions_->FindPoint(x, accuracy) >= 0) continue;
+    solutions_->InsertClass(x, base_, accuracy);
   }
   if (solutions_->num_classes() == 0) {
     MonodromySummary summary;
@@ -260,7 +266,8 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     for (int c = 0; c < num_starts; ++c) starts.push_back(solutions_->representative(c));
 
     std::vector<PathResult> results(static_cast<std::size_t>(num_starts));
-    std::unique_ptr<std::atomic<char>[]> done(new std::atomic<char>[static_cast<std::size_t>(num_starts)]);
+    std::unique_ptr<std::atomic<char>[]> done(
+        new std::atomic<char>[static_cast<std::size_t>(num_starts)]);
     for (int i = 0; i < num_starts; ++i) done[static_cast<std::size_t>(i)].store(0);
     std::int64_t already_done = 0;
     if (pending_loop_ == loop_index) {
@@ -355,8 +362,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     auto classify = [&](int i) {
       const PathResult& r = results[static_cast<std::size_t>(i)];
       if (r.status != PathStatus::kSuccess) return -1;
-      const int c = solutions_->FindClass(r.x);
-      return c >= 0 ? c : solutions_->InsertClass(r.x, base_);
+      const double accuracy = AccuracyFromCondition(r.condition);
+      const int c = solutions_->FindClass(r.x, accuracy);
+      return c >= 0 ? c : solutions_->InsertClass(r.x, base_, accuracy);
     };
     for (int i = 0; i < num_starts; ++i) end_class[static_cast<std::size_t>(i)] = classify(i);
     std::int64_t extra_paths = 0;

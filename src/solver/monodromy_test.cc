@@ -18,7 +18,7 @@ struct SolveRun {
 };
 
 SolveRun SolveFromAutomaticStart(const PolynomialSystem& system, std::uint64_t seed, int threads,
-                            std::vector<SymmetryMap> symmetries = {}) {
+                                 std::vector<SymmetryMap> symmetries = {}) {
   const Evaluator evaluator(system);
   RandomStream rng(seed, 99);
   StartPair pair;
@@ -145,12 +145,38 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   EXPECT_EQ(resumed.points, 64);
 }
 
+TEST(SolutionSet, MergesTwoComputationsOfAnIllConditionedPointWithinTheirAccuracy) {
+  PolynomialSystem system;
+  system.variables = {"x", "y"};
+  system.equations = {system.pool->Variable(0), system.pool->Variable(1)};
+  SolutionSet set(system, {}, 1e-8, 1);
+  VectorXc x(2);
+  x << Complex(6e5, 1.0), Complex(-2.0, 3e5);
+  VectorXc y = x;
+  y[0] += Complex(0.0, 6e5 * 2e-7);  // 2e-7 relative: outside the tolerance of 1e-8
+  const VectorXc p(0);
+  EXPECT_EQ(set.InsertClass(x, p), 0);
+  EXPECT_EQ(set.FindPoint(y), -1);
+  // A point whose condition estimate is 1e9 is known to about 1e-6 relative.
+  const double accuracy = AccuracyFromCondition(1e9);
+  EXPECT_GT(accuracy, 1e-6);
+  EXPECT_LT(accuracy, 1e-5);
+  EXPECT_EQ(set.FindPoint(y, accuracy), 0);
+  // A stored inaccurate point is matched even when the query claims full accuracy.
+  SolutionSet loose(system, {}, 1e-8, 1);
+  loose.InsertClass(x, p, accuracy);
+  EXPECT_EQ(loose.FindPoint(y), 0);
+  VectorXc far = x;
+  far[1] += Complex(3.0, 0.0);  // 5e-6 of the largest coordinate: beyond both
+  EXPECT_EQ(loose.FindPoint(far), -1);
+}
+
 TEST(StartPair, RefusesSystemsNotAffineInTheParameters) {
   PolynomialSystem system;
   system.variables = {"x"};
   system.parameters = {"a"};
-  system.equations = {*ParseExpression("x^2 - a^2", system.variables, system.parameters,
-                                       *system.pool)};
+  system.equations = {
+      *ParseExpression("x^2 - a^2", system.variables, system.parameters, *system.pool)};
   const Evaluator evaluator(system);
   RandomStream rng(1, 1);
   StartPair pair;

@@ -3,13 +3,14 @@
 #include "src/core/random.h"
 
 #include <algorithm>
+#include <cmath>
 #include <deque>
+#include <limits>
 
 namespace synth {
 
-SolutionSet::SolutionSet(const PolynomialSystem& system,
-                         const std::vector<SymmetryMap>& symmetries, double tolerance,
-                         std::uint64_t seed)
+SolutionSet::SolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                         double tolerance, std::uint64_t seed)
     : n_(system.num_variables()), tolerance_(tolerance) {
   RandomStream rng(seed, 0x5e7);
   direction_.resize(n_);
@@ -33,36 +34,45 @@ double SolutionSet::Key(const VectorXc& x) const {
   return key;
 }
 
-int SolutionSet::FindPoint(const VectorXc& x) const {
+double AccuracyFromCondition(double condition) {
+  return std::isfinite(condition) ? 10.0 * condition * std::numeric_limits<double>::epsilon() : 0.0;
+}
+
+int SolutionSet::FindPoint(const VectorXc& x, double accuracy) const {
   const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
-  const double radius = tolerance_ * scale;
+  const double own = std::max(tolerance_, accuracy);
+  // The key range covers the loosest stored point; each candidate is then tested with the
+  // radius of its own pair.
+  const double key_radius = std::max(own, max_accuracy_) * scale * direction_l1_;
   const double key = Key(x);
-  const double key_radius = radius * direction_l1_;
   for (auto it = index_.lower_bound(key - key_radius);
        it != index_.end() && it->first <= key + key_radius; ++it) {
-    const VectorXc& y = points_[static_cast<std::size_t>(it->second)];
-    if ((x - y).cwiseAbs().maxCoeff() <= radius) return it->second;
+    const auto id = static_cast<std::size_t>(it->second);
+    const double radius = std::max(own, accuracy_[id]) * scale;
+    if ((x - points_[id]).cwiseAbs().maxCoeff() <= radius) return it->second;
   }
   return -1;
 }
 
-int SolutionSet::FindClass(const VectorXc& x) const {
-  const int point = FindPoint(x);
+int SolutionSet::FindClass(const VectorXc& x, double accuracy) const {
+  const int point = FindPoint(x, accuracy);
   return point < 0 ? -1 : class_of(point);
 }
 
-void SolutionSet::AddPoint(const VectorXc& x, int cls) {
+void SolutionSet::AddPoint(const VectorXc& x, int cls, double accuracy) {
   const int id = static_cast<int>(points_.size());
   points_.push_back(x);
   class_of_.push_back(cls);
+  accuracy_.push_back(accuracy);
+  max_accuracy_ = std::max(max_accuracy_, accuracy);
   classes_[static_cast<std::size_t>(cls)].push_back(id);
   index_.emplace(Key(x), id);
 }
 
-int SolutionSet::InsertClass(const VectorXc& x, const VectorXc& p) {
+int SolutionSet::InsertClass(const VectorXc& x, const VectorXc& p, double accuracy) {
   const int cls = static_cast<int>(classes_.size());
   classes_.emplace_back();
-  AddPoint(x, cls);
+  AddPoint(x, cls, accuracy);
   if (!maps_.empty()) {
     // Breadth-first closure of the orbit under the generators.
     std::vector<Complex> registers;
@@ -77,16 +87,18 @@ int SolutionSet::InsertClass(const VectorXc& x, const VectorXc& p) {
         const VectorXc from = points_[static_cast<std::size_t>(source)];
         map.Run(from.data(), p.data(), registers.data());
         const auto out = map.output_registers();
-        for (int i = 0; i < n_; ++i) image[i] = registers[static_cast<std::size_t>(out[static_cast<std::size_t>(i)])];
+        for (int i = 0; i < n_; ++i)
+          image[i] = registers[static_cast<std::size_t>(out[static_cast<std::size_t>(i)])];
         if (!image.allFinite()) continue;
-        if (FindPoint(image) >= 0) continue;
-        AddPoint(image, cls);
+        if (FindPoint(image, accuracy) >= 0) continue;
+        AddPoint(image, cls, accuracy);
         queue.push_back(static_cast<int>(points_.size()) - 1);
         if (classes_[static_cast<std::size_t>(cls)].size() > 10000) break;  // runaway guard
       }
     }
   }
-  orbit_size_ = std::max(orbit_size_, static_cast<int>(classes_[static_cast<std::size_t>(cls)].size()));
+  orbit_size_ =
+      std::max(orbit_size_, static_cast<int>(classes_[static_cast<std::size_t>(cls)].size()));
   return cls;
 }
 

@@ -2,7 +2,10 @@
 // group actions). Lookups use a spatial index: points are keyed by a random real projection
 // and kept in an ordered map, so finding whether a point is known costs O(log N) plus the few
 // candidates whose key lies within the search radius (never O(N) comparisons).
-// Two points are the same when ‖x − y‖∞ ≤ tolerance·max(1, ‖x‖∞).
+// Two points are the same when ‖x − y‖∞ ≤ r·max(1, ‖x‖∞) with r the largest of the tolerance
+// and the relative accuracies of the two points. An ill-conditioned solution (condition κ) is
+// only known to about κ·ε relative, so two computations of it may differ by more than the
+// tolerance; callers pass that accuracy (AccuracyFromCondition) so they are still one point.
 #pragma once
 
 #include "src/core/types.h"
@@ -14,26 +17,32 @@
 
 namespace synth {
 
+// The relative accuracy of a refined solution with condition estimate κ: about κ·ε, with a
+// safety factor of 10.
+double AccuracyFromCondition(double condition);
+
 class SolutionSet {
  public:
   // `symmetries` are compiled for fast orbit construction; they may be empty.
   SolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
               double tolerance, std::uint64_t seed);
 
-  // Index of the point equal to x, or -1.
-  int FindPoint(const VectorXc& x) const;
+  // Index of the point equal to x (known to relative `accuracy`), or -1.
+  int FindPoint(const VectorXc& x, double accuracy = 0.0) const;
   // Class of the point equal to x, or -1.
-  int FindClass(const VectorXc& x) const;
+  int FindClass(const VectorXc& x, double accuracy = 0.0) const;
 
   // Inserts x and its whole orbit at parameters p as a new class (x becomes its
   // representative) and returns the class index. x must not be known yet.
-  int InsertClass(const VectorXc& x, const VectorXc& p);
+  int InsertClass(const VectorXc& x, const VectorXc& p, double accuracy = 0.0);
 
   int num_classes() const { return static_cast<int>(classes_.size()); }
   int num_points() const { return static_cast<int>(points_.size()); }
   const VectorXc& point(int i) const { return points_[static_cast<std::size_t>(i)]; }
   int class_of(int point) const { return class_of_[static_cast<std::size_t>(point)]; }
-  const std::vector<int>& class_points(int c) const { return classes_[static_cast<std::size_t>(c)]; }
+  const std::vector<int>& class_points(int c) const {
+    return classes_[static_cast<std::size_t>(c)];
+  }
   const VectorXc& representative(int c) const { return point(class_points(c).front()); }
   // Size of the largest orbit (the generic orbit size).
   int orbit_size() const { return orbit_size_; }
@@ -41,7 +50,7 @@ class SolutionSet {
 
  private:
   double Key(const VectorXc& x) const;
-  void AddPoint(const VectorXc& x, int cls);
+  void AddPoint(const VectorXc& x, int cls, double accuracy);
 
   int n_;
   double tolerance_;
@@ -50,6 +59,8 @@ class SolutionSet {
   std::vector<Program> maps_;
   std::vector<VectorXc> points_;
   std::vector<int> class_of_;
+  std::vector<double> accuracy_;  // relative accuracy of each point (0 = the tolerance)
+  double max_accuracy_ = 0.0;
   std::vector<std::vector<int>> classes_;
   std::multimap<double, int> index_;
   int orbit_size_ = 1;

@@ -6,16 +6,63 @@
 #include "src/solver/expression.h"
 
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
 namespace synth {
+
+// Optional block-arrow structure of a square system. Block b owns the equations
+// [first_equation, first_equation + num_equations) and the variables
+// [first_variable, first_variable + num_variables); the variables
+// [first_shared, first_shared + num_shared) are shared by every block. The contract:
+//  * the equation ranges of the blocks partition the equations, and the variable ranges of the
+//    blocks together with the shared range partition the variables (so Σ_b (num_equations −
+//    num_variables) = num_shared for a square system);
+//  * num_equations ≥ num_variables in every block;
+//  * an equation of block b depends only on the variables of block b and on the shared ones:
+//    ∂F_i/∂x_j ≡ 0 for i in block b and j in any other block.
+// With the rows grouped by block and the block variables before the shared ones, the Jacobian is
+// then block-arrow (bordered block diagonal):
+//     ⎡ D_1          S_1 ⎤
+//     ⎢      D_2     S_2 ⎥      D_b: num_equations × num_variables of block b,
+//     ⎢           ⋱   ⋮  ⎥      S_b: num_equations × num_shared.
+//     ⎣          D_B S_B ⎦
+// Multi-pose synthesis systems have this form: the rotation unknowns of a pose enter only that
+// pose's equations, the joint unknowns enter all of them. The tracker's linear algebra uses it
+// (src/solver/block_solver.h); file formats and fingerprints ignore it.
+struct EquationBlock {
+  int first_equation = 0;
+  int num_equations = 0;
+  int first_variable = 0;
+  int num_variables = 0;
+};
+
+struct BlockStructure {
+  std::vector<EquationBlock> blocks;
+  int first_shared = 0;
+  int num_shared = 0;
+
+  bool empty() const { return blocks.empty(); }
+};
+
+// Checks the ranges of `structure` against the contract above for a system of the given size
+// (which must be square). Returns false with the reason in *why (when not null).
+bool ValidateBlockStructure(const BlockStructure& structure, int num_equations, int num_variables,
+                            std::string* why);
+// ValidateBlockStructure, and the sparsity contract against a Jacobian pattern: the column-major
+// positions i + num_equations·j of the structurally nonzero ∂F_i/∂x_j (as
+// Evaluator::jacobian_positions gives them).
+bool CheckBlockStructure(const BlockStructure& structure, int num_equations, int num_variables,
+                         std::span<const int> jacobian_positions, std::string* why);
 
 struct PolynomialSystem {
   std::vector<std::string> variables;
   std::vector<std::string> parameters;
   std::shared_ptr<ExpressionPool> pool = std::make_shared<ExpressionPool>();
   std::vector<ExprId> equations;
+  // Declared block-arrow structure of the Jacobian; empty when none is declared.
+  BlockStructure block_structure;
 
   int num_variables() const { return static_cast<int>(variables.size()); }
   int num_parameters() const { return static_cast<int>(parameters.size()); }

@@ -1,7 +1,11 @@
 #include "src/solver/tracker.h"
 
+#include "src/solver/block_solver.h"
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace synth {
@@ -29,6 +33,53 @@ bool PathStatusFromString(std::string_view text, PathStatus* status) {
     }
   }
   return false;
+}
+
+std::string_view ToString(LinearSolverType type) {
+  switch (type) {
+    case LinearSolverType::kAuto:
+      return "auto";
+    case LinearSolverType::kDense:
+      return "dense";
+    case LinearSolverType::kBlock:
+      return "block";
+  }
+  return "unknown";
+}
+
+bool LinearSolverTypeFromString(std::string_view text, LinearSolverType* type) {
+  for (LinearSolverType t :
+       {LinearSolverType::kAuto, LinearSolverType::kDense, LinearSolverType::kBlock}) {
+    if (ToString(t) == text) {
+      *type = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::unique_ptr<LinearSolver> MakeLinearSolver(const Evaluator& evaluator, LinearSolverType type,
+                                               LinearSolverType* chosen) {
+  const int n = evaluator.num_variables();
+  const BlockStructure& structure = evaluator.block_structure();
+  if (type == LinearSolverType::kBlock && structure.empty()) {
+    const std::string& error = evaluator.block_structure_error();
+    std::fprintf(stderr, "synth::MakeLinearSolver: block solver asked for, but %s\n",
+                 error.empty() ? "the system declares no block structure"
+                               : ("its block structure is invalid: " + error).c_str());
+    std::abort();
+  }
+  if (type != LinearSolverType::kDense && !structure.empty()) {
+    if (chosen) *chosen = LinearSolverType::kBlock;
+    return std::make_unique<BlockSolver>(structure, n, evaluator.jacobian_positions());
+  }
+  if (chosen) *chosen = LinearSolverType::kDense;
+  // Sparse columns first: the Jacobians of block-structured systems then fill in little.
+  auto lu = std::make_unique<DenseLuSolver>(n);
+  if (evaluator.num_equations() == n) {
+    lu->SetColumnOrder(DenseLuSolver::SparseColumnOrder(n, evaluator.jacobian_positions()));
+  }
+  return lu;
 }
 
 bool TrackerOptions::Validate(std::string* why) const {
@@ -75,12 +126,7 @@ Tracker::Tracker(const Evaluator& evaluator, TrackerOptions options)
       options_(options),
       eval_ws_(evaluator.MakeWorkspace()),
       n_(evaluator.num_variables()) {
-  // Sparse columns first: the Jacobians of block-structured systems then fill in little.
-  auto lu = std::make_unique<DenseLuSolver>(n_);
-  if (evaluator.num_equations() == n_) {
-    lu->SetColumnOrder(DenseLuSolver::SparseColumnOrder(n_, evaluator.jacobian_positions()));
-  }
-  solver_ = std::move(lu);
+  solver_ = MakeLinearSolver(evaluator, options_.linear_solver, &linear_solver_);
   jacobian_.resize(n_, n_);
   for (VectorXc* v :
        {&x_, &x_hat_, &f_, &residual_, &mu_update_, &dx_, &x1_, &x2_, &x3_, &pade_ratio_}) {
@@ -89,6 +135,12 @@ Tracker::Tracker(const Evaluator& evaluator, TrackerOptions options)
   weights_.setOnes(n_);
   inverse_weights2_.setOnes(n_);
   for (VectorXc* v : {&p_, &p_step_, &dp_}) v->resize(evaluator.num_parameters());
+}
+
+void Tracker::set_options(const TrackerOptions& options) {
+  const bool new_solver = options.linear_solver != options_.linear_solver;
+  options_ = options;
+  if (new_solver) solver_ = MakeLinearSolver(evaluator_, options_.linear_solver, &linear_solver_);
 }
 
 namespace {

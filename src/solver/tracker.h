@@ -51,6 +51,17 @@ enum class PathStatus {
 std::string_view ToString(PathStatus status);
 bool PathStatusFromString(std::string_view text, PathStatus* status);
 
+// The linear algebra of the Jacobian.
+enum class LinearSolverType {
+  kAuto,   // kBlock when the system declares a block structure its Jacobian satisfies, else kDense
+  kDense,  // DenseLuSolver (sparse column order), whatever the system declares
+  kBlock,  // BlockSolver (src/solver/block_solver.h); the structure must be valid
+};
+
+// "auto", "dense", "block".
+std::string_view ToString(LinearSolverType type);
+bool LinearSolverTypeFromString(std::string_view text, LinearSolverType* type);
+
 struct TrackerOptions {
   // First step length in s (the segment has length 1); adapted from the first step on.
   double initial_step = 0.05;
@@ -86,6 +97,8 @@ struct TrackerOptions {
   // second update is a full Newton step and the next predictor's Taylor solves use a Jacobian
   // within θ·|Δx₀| of the path instead of one at the predicted point.
   bool refresh_jacobian = true;
+  // Linear solver for the Jacobian; kDense forces dense LU (e.g. to compare in a benchmark).
+  LinearSolverType linear_solver = LinearSolverType::kAuto;
 
   bool Validate(std::string* why) const;
   // Options with every step-size limit tightened, used to re-track suspected path jumps.
@@ -127,6 +140,12 @@ struct TrackerStats {
   long target_cap = 0, target_contraction = 0, target_convergence = 0;
 };
 
+// The linear solver `type` selects for the Jacobians of `evaluator` (square systems), sized
+// for them; *chosen (when not null) receives kDense or kBlock. kBlock without a valid block
+// structure (Evaluator::block_structure) aborts with the reason.
+std::unique_ptr<LinearSolver> MakeLinearSolver(const Evaluator& evaluator, LinearSolverType type,
+                                               LinearSolverType* chosen = nullptr);
+
 // One tracker per thread: it owns a reusable workspace, so tracking allocates nothing after
 // construction (beyond the endpoint copy when a PathResult is first sized).
 class Tracker {
@@ -134,7 +153,10 @@ class Tracker {
   explicit Tracker(const Evaluator& evaluator, TrackerOptions options = {});
 
   const TrackerOptions& options() const { return options_; }
-  void set_options(const TrackerOptions& options) { options_ = options; }
+  // A new linear_solver replaces the solver (the only allocation).
+  void set_options(const TrackerOptions& options);
+  // The solver in use: kDense or kBlock.
+  LinearSolverType linear_solver() const { return linear_solver_; }
   const Evaluator& evaluator() const { return evaluator_; }
   const TrackerStats& stats() const { return stats_; }
   void ResetStats() { stats_ = {}; }
@@ -159,6 +181,7 @@ class Tracker {
   TrackerOptions options_;
   EvaluatorWorkspace eval_ws_;
   std::unique_ptr<LinearSolver> solver_;
+  LinearSolverType linear_solver_ = LinearSolverType::kDense;
   int n_;
   MatrixXc jacobian_;
   VectorXc x_, x_hat_, f_, residual_, mu_update_, dx_, x1_, x2_, x3_, pade_ratio_, p_, p_step_,

@@ -1,0 +1,113 @@
+// Monodromy on a mechanism problem at a random complex instance, modulo its symmetries: the
+// loop log, the Schnabel estimate (window 3) at the first loop where half of the known count
+// is found, wall and CPU time, and paths tracked.
+//
+//   build/bench/mechanism_monodromy PROBLEM [seed] [threads] [max_loops]
+//
+// PROBLEM: alt (Alt's nine points; 1442 classes of 6), watt1-6 (Watt I, 6 poses, A and B
+// given; 5754), watt1-7 (7 poses, A given; 99,307 classes of 2 expected), watt1-7b (7 poses,
+// B given; 198,614 expected), watt1-8 (8 poses; about 840,300 classes of 2, an estimate). Exit status 0 when the known count is reached.
+#include "src/estimate/capture_recapture.h"
+#include "src/mechanisms/fourbar.h"
+#include "src/mechanisms/watt1.h"
+#include "src/solver/monodromy.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <string>
+
+namespace {
+
+struct Problem {
+  synth::PolynomialSystem system;
+  std::vector<synth::SymmetryMap> symmetries;
+  synth::StartPair start;
+  std::int64_t known_classes = 0;
+};
+
+bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) {
+  using namespace synth;
+  RandomStream rng(seed, 11);
+  if (name == "alt") {
+    FourBarProblem p = BuildFourBarProblem(FourBarVariant::kNinePoint);
+    *problem = {p.system, p.symmetries, MakeFourBarStartPair(FourBarVariant::kNinePoint, rng),
+                1442};
+    return true;
+  }
+  const std::pair<const char*, Watt1Variant> watt1[] = {
+      {"watt1-6", Watt1Variant::kSixPosesPivotsAB},
+      {"watt1-7", Watt1Variant::kSevenPosesPivotA},
+      {"watt1-7b", Watt1Variant::kSevenPosesPivotB},
+      {"watt1-8", Watt1Variant::kEightPoses}};
+  // watt1-7b: the paper's count for seven poses, whose figure caption names pivot B as fixed
+  // (its table says A); without Ω every solution is its own class.
+  const std::int64_t known[] = {5754, 99307, 198614, 840300};
+  for (int k = 0; k < 4; ++k) {
+    if (name != watt1[k].first) continue;
+    Watt1Problem p = BuildWatt1Problem(watt1[k].second);
+    *problem = {p.system, p.symmetries, MakeWatt1StartPair(watt1[k].second, rng), known[k]};
+    return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace synth;
+  const std::string name = argc > 1 ? argv[1] : "alt";
+  const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
+  const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
+  Problem problem;
+  if (!MakeProblem(name, seed, &problem)) {
+    std::fprintf(stderr, "unknown problem '%s' (alt, watt1-6, watt1-7, watt1-7b, watt1-8)\n", name.c_str());
+    return 2;
+  }
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = threads;
+  if (argc > 4) options.max_loops = std::atoi(argv[4]);
+  MonodromySolver solver(problem.system, problem.symmetries, options);
+  const std::int64_t known = problem.known_classes;
+  std::vector<LoopCounts> counts;
+  bool reported_half = false;
+  MonodromyCallbacks callbacks;
+  callbacks.on_loop = [&](const LoopRecord& r, const SolutionSet&) {
+    counts.push_back({r.started, r.ended, r.recaptured});
+    const LoopEstimates e = EstimateLoops(counts, EstimatorOptions{}).back();
+    std::printf(
+        "loop %2d: started %6lld ended %6lld recaptured %6lld new %6lld failed %4lld known "
+        "%6lld  %.1f s",
+        r.loop, static_cast<long long>(r.started), static_cast<long long>(r.ended),
+        static_cast<long long>(r.recaptured), static_cast<long long>(r.new_classes),
+        static_cast<long long>(r.failed), static_cast<long long>(r.known_after), r.seconds);
+    if (e.schnabel.available) {
+      std::printf("  schnabel %.1f [%.1f, %s]", e.schnabel.value, e.schnabel.low,
+                  std::isfinite(e.schnabel.high) ? std::to_string(e.schnabel.high).c_str() : "inf");
+    }
+    std::printf("\n");
+    if (!reported_half && 2 * r.known_after >= known) {
+      reported_half = true;
+      std::printf(
+          "  first loop with half of the %lld classes known: Schnabel %.1f, %+.2f%%\n",
+          static_cast<long long>(known), e.schnabel.value,
+          100.0 * (e.schnabel.value - static_cast<double>(known)) / static_cast<double>(known));
+    }
+    std::fflush(stdout);
+    return true;
+  };
+  const auto wall0 = std::chrono::steady_clock::now();
+  const std::clock_t cpu0 = std::clock();
+  const MonodromySummary summary = solver.Solve(problem.start.p, {problem.start.x}, callbacks);
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  std::printf("%s\n%s seed %llu, threads %d: wall %.1f s, cpu %.1f s, paths %lld, %.1f paths/s\n",
+              summary.BriefReport().c_str(), name.c_str(), static_cast<unsigned long long>(seed),
+              threads, wall, cpu, static_cast<long long>(summary.paths_tracked),
+              static_cast<double>(summary.paths_tracked) / wall);
+  return summary.classes == known ? 0 : 1;
+}

@@ -1,0 +1,380 @@
+#include "src/cli/mechanism_run.h"
+
+#include "src/cli/draw_command.h"
+#include "src/cli/run_support.h"
+#include "src/io/file_util.h"
+#include "src/io/solution_cache.h"
+#include "src/io/system_file.h"
+#include "src/solver/evaluator.h"
+#include "src/solver/parameter_homotopy.h"
+#include "src/solver/tracker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+
+namespace synth::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Random stream of the cache point p_c (RandomStream(seed, kCachePointStream)).
+constexpr std::uint64_t kCachePointStream = 0xcac4e;
+
+// What the run did with the solution cache; reported in summary.json.
+struct CacheUse {
+  std::string path;  // the shape's cache file; empty when the cache is off or has no directory
+  bool disabled = false;
+  bool warm_used = false;
+  std::int64_t warm_paths = 0;
+  std::int64_t warm_failed = 0;
+  std::int64_t warm_points = 0;  // points of the set the warm start produced
+  std::string warm_message;      // why the warm start was not used
+  double warm_seconds = 0;
+  bool stored = false;
+  std::string store_message;  // why the set was not stored
+};
+
+nlohmann::json CachePathJson(const CacheUse& use) {
+  return use.path.empty() ? nlohmann::json(nullptr) : nlohmann::json(use.path);
+}
+
+nlohmann::json WarmStartJson(const CacheUse& use) {
+  nlohmann::json json = {{"cache", CachePathJson(use)},
+                         {"used", use.warm_used},
+                         {"paths", use.warm_paths},
+                         {"failed", use.warm_failed},
+                         {"wall_seconds", use.warm_seconds}};
+  if (!use.warm_message.empty()) json["message"] = use.warm_message;
+  return json;
+}
+
+nlohmann::json CacheStoreJson(const CacheUse& use) {
+  nlohmann::json json = {{"cache", CachePathJson(use)},
+                         {"written", use.stored}};
+  if (!use.store_message.empty()) json["message"] = use.store_message;
+  return json;
+}
+
+CacheUse CacheFor(const CacheFlags& flags, const MechanismSetup& setup) {
+  CacheUse use;
+  use.disabled = flags.disabled;
+  if (flags.disabled) {
+    use.warm_message = "--no-cache";
+    use.store_message = "--no-cache";
+    return use;
+  }
+  const std::string directory = SolutionCacheDirectory(flags.directory);
+  if (directory.empty()) {
+    use.warm_message = use.store_message =
+        "no cache directory (neither --cache, XDG_CACHE_HOME nor HOME is set)";
+    return use;
+  }
+  use.path = SolutionCachePath(directory, setup.command,
+                               SystemIdentity(setup.system, setup.symmetries));
+  return use;
+}
+
+ParameterHomotopyOptions HomotopyOptions(const MonodromyFlags& flags) {
+  const MonodromyOptions monodromy = flags.ToOptions();
+  ParameterHomotopyOptions options;
+  options.threads = flags.threads;
+  options.max_condition = monodromy.max_condition;
+  options.tolerance = monodromy.tolerance;
+  options.seed = flags.seed;
+  options.tracker = monodromy.tracker;
+  return options;
+}
+
+// The warm start: the cached set tracked from its point p_c to the task. On success the solver
+// holds the set at the task (as if monodromy had found it, with no loops) and `result` says so;
+// otherwise use->warm_message says why and the caller runs monodromy.
+bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, MonodromySolver& solver,
+               MonodromyRunResult& result, CacheUse* use) {
+  std::error_code ec;
+  if (use->path.empty()) return false;
+  if (!fs::exists(use->path, ec)) {
+    use->warm_message = "no cache entry";
+    return false;
+  }
+  auto fall_back = [&](const std::string& why) {
+    use->warm_message = why;
+    std::fprintf(stderr, "warm start from %s not used: %s; solving by monodromy\n",
+                 use->path.c_str(), why.c_str());
+    return false;
+  };
+  Expected<SolutionCacheEntry> entry = ReadSolutionCache(use->path);
+  if (!entry) return fall_back(ToString(entry.error()));
+  const PolynomialSystem& system = setup.system;
+  if (entry->command != setup.command) {
+    return fall_back("the entry was written by '" + entry->command + "', not '" + setup.command +
+                     "'");
+  }
+  if (entry->identity != SystemIdentity(system, setup.symmetries)) {
+    return fall_back("the entry belongs to another system (identity " + entry->identity + ")");
+  }
+  if (entry->parameters.size() != system.num_parameters()) {
+    return fall_back("the entry has " + std::to_string(entry->parameters.size()) +
+                     " parameters, the system " + std::to_string(system.num_parameters()));
+  }
+  if (entry->representatives.empty()) return fall_back("the entry holds no solutions");
+  for (const VectorXc& x : entry->representatives) {
+    if (x.size() != system.num_variables()) {
+      return fall_back("the entry's solutions have " + std::to_string(x.size()) +
+                       " coordinates, the system " + std::to_string(system.num_variables()) +
+                       " variables");
+    }
+  }
+  std::fprintf(stderr, "warm start from %s: %lld solutions (%zu paths)\n", use->path.c_str(),
+               static_cast<long long>(entry->points), entry->representatives.size());
+  InstallInterruptHandler();
+  const ParameterHomotopyResult homotopy =
+      TrackParameterHomotopy(system, setup.symmetries, entry->representatives, entry->parameters,
+                             setup.target, HomotopyOptions(flags), &InterruptFlag());
+  const ParameterHomotopySummary& h = homotopy.summary;
+  use->warm_paths = h.paths;
+  use->warm_failed = h.failed + h.coincident;
+  use->warm_seconds = h.wall_seconds;
+  if (!flags.quiet) std::fprintf(stderr, "%s\n", h.BriefReport().c_str());
+  if (h.termination == ParameterHomotopyTermination::kInterrupted) {
+    return fall_back("interrupted");
+  }
+  if (!h.succeeded()) return fall_back(h.message);
+  if (h.points != entry->points) {
+    return fall_back("the endpoints' orbits hold " + std::to_string(h.points) +
+                     " points, the entry " + std::to_string(entry->points));
+  }
+
+  // Hand the set to the solver as a finished state: no loops, nothing stale left to try.
+  MonodromyState state;
+  state.base_parameters = setup.target;
+  for (int c = 0; c < homotopy.solutions->num_classes(); ++c) {
+    state.representatives.push_back(homotopy.solutions->representative(c));
+  }
+  state.stale = std::max(flags.stale_loops, 1);
+  result.summary = solver.Resume(state, {}, nullptr);
+  if (result.summary.points != entry->points) {
+    return fall_back("the solution set at the task holds " +
+                     std::to_string(result.summary.points) + " points, the entry " +
+                     std::to_string(entry->points));
+  }
+  result.summary.termination = MonodromyTermination::kNotRun;
+  result.summary.message = "warm start from the solution cache (one parameter homotopy)";
+  result.summary.paths_tracked = h.paths + h.retracked;
+  result.summary.path_failures = 0;
+  result.summary.threads = h.threads;
+  result.summary.wall_seconds = h.wall_seconds;
+  result.estimates.clear();
+  use->warm_used = true;
+  use->warm_points = result.summary.points;
+  return true;
+}
+
+// After a passed trace test: moves the set to a fresh random complex point p_c and writes it
+// to the cache.
+void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
+                  const MonodromyFlags& flags, CacheUse* use) {
+  const SolutionSet& set = solver.solutions();
+  if (use->warm_used && set.num_points() == use->warm_points) {
+    use->store_message = "the cache entry is up to date";
+    return;
+  }
+  const VectorXc& base = solver.base_parameters();
+  const int m = static_cast<int>(base.size());
+  const MonodromyOptions monodromy = flags.ToOptions();
+  const double rms = m > 0 ? base.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
+  const double floor = std::max(monodromy.loop_scale_floor * rms, 1e-12);
+  RandomStream rng(flags.seed, kCachePointStream);
+  VectorXc point(m);
+  for (int i = 0; i < m; ++i) point[i] = std::max(std::abs(base[i]), floor) * rng.ComplexNormal();
+
+  std::vector<VectorXc> representatives;
+  for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
+  const ParameterHomotopyResult homotopy = TrackParameterHomotopy(
+      setup.system, setup.symmetries, representatives, base, point, HomotopyOptions(flags),
+      &InterruptFlag());
+  const ParameterHomotopySummary& h = homotopy.summary;
+  if (!h.succeeded() || h.points != set.num_points()) {
+    use->store_message = h.succeeded() ? "the moved set holds " + std::to_string(h.points) +
+                                             " points, not " +
+                                             std::to_string(set.num_points())
+                                       : h.message;
+    std::fprintf(stderr, "not cached: moving the solutions to the cache point failed: %s\n",
+                 use->store_message.c_str());
+    return;
+  }
+  SolutionCacheEntry entry;
+  entry.command = setup.command;
+  entry.identity = SystemIdentity(setup.system, setup.symmetries);
+  entry.parameters = point;
+  for (int c = 0; c < homotopy.solutions->num_classes(); ++c) {
+    entry.representatives.push_back(homotopy.solutions->representative(c));
+  }
+  entry.points = homotopy.solutions->num_points();
+  std::string error;
+  if (!WriteSolutionCache(use->path, entry, &error)) {
+    use->store_message = error;
+    std::fprintf(stderr, "not cached: %s\n", error.c_str());
+    return;
+  }
+  use->stored = true;
+  if (!flags.quiet) {
+    std::fprintf(stderr, "cached %lld solutions in %s (%.3g s)\n",
+                 static_cast<long long>(entry.points), use->path.c_str(), h.wall_seconds);
+  }
+}
+
+int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver& solver,
+           MonodromyRunResult& result, const MonodromyFlags& flags, const CertifyFlags& certify,
+           const MechanismFinish& finish, CacheUse& cache, int svg) {
+  const CertificationResult certification = CertifyIfRequested(solver, flags, certify, dir, result);
+  if (certification.requested && certification.trace.passed && !cache.path.empty()) {
+    StoreInCache(setup, solver, flags, &cache);
+  } else if (cache.store_message.empty()) {
+    cache.store_message = "not certified (the cache holds only sets that passed the trace test)";
+  }
+  nlohmann::json summary =
+      WriteMonodromyOutputs(dir, setup.system, solver, result, flags, &certification);
+  summary["mechanism"] = setup.command;
+  summary["tasks"] = "tasks.yaml";
+  summary["warm_start"] = WarmStartJson(cache);
+  summary["cache_store"] = CacheStoreJson(cache);
+  const std::string report = finish(dir, solver, summary);
+  WriteSummary(dir, summary);
+  std::fprintf(stderr, "%s\n%s; output in %s\n", result.summary.BriefReport().c_str(),
+               report.c_str(), dir.c_str());
+  if (result.summary.termination == MonodromyTermination::kInterrupted) {
+    std::fprintf(stderr, "interrupted: continue with  synth resume %s\n", dir.c_str());
+  }
+  int code = ExitCodeFor(result.summary, &certification);
+  if (svg > 0 && code != kExitInterrupted) {
+    if (summary.value("linkages", 0) == 0) {
+      std::fprintf(stderr, "--svg: no candidates to draw\n");
+    } else if (DrawCandidates(dir, svg) != kExitOk && code == kExitOk) {
+      code = kExitRuntimeFailure;
+    }
+  }
+  return code;
+}
+
+}  // namespace
+
+nlohmann::json CacheFlags::ToJson() const {
+  return {{"directory", directory}, {"disabled", disabled}};
+}
+
+CacheFlags CacheFlags::FromJson(const nlohmann::json& json) {
+  CacheFlags flags;
+  if (!json.is_object()) return flags;
+  flags.directory = json.value("directory", std::string());
+  flags.disabled = json.value("disabled", false);
+  return flags;
+}
+
+void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args) {
+  CLI::Option* cache = app.add_option(
+      "--cache", args.cache.directory,
+      "Solution cache directory (default $XDG_CACHE_HOME/synth, else ~/.cache/synth)");
+  app.add_flag("--no-cache", args.cache.disabled,
+               "Neither warm-start from the solution cache nor write to it")
+      ->excludes(cache);
+  app.add_option("--svg", args.svg, "After the run, draw the first N candidates (synth draw)")
+      ->check(CLI::PositiveNumber);
+}
+
+int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
+                 const MechanismFinish& finish) {
+  const MonodromyOptions options = args.flags.ToOptions();
+  std::string why;
+  if (!options.Validate(&why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return kExitBadInput;
+  }
+  std::string dir;
+  if (!PrepareOutputDirectory(args.task_path, args.out, args.force, &dir)) return kExitBadInput;
+  WriteOutput(dir, "tasks.yaml", args.task_text);
+  const nlohmann::json run = {{"command", setup.command},
+                              {"flags", args.flags.ToJson()},
+                              {"certify", args.certify.ToJson()},
+                              {"cache", args.cache.ToJson()},
+                              {"svg", args.svg}};
+  WriteOutput(dir, "run.json", run.dump(2) + "\n");
+  fs::remove(fs::path(dir) / kCheckpointFile);
+
+  CacheUse cache = CacheFor(args.cache, setup);
+  MonodromySolver solver(setup.system, setup.symmetries, options);
+  MonodromyRunResult result;
+  SystemFile stored;
+  stored.system = setup.system;
+  stored.start_parameters = setup.target;
+  stored.symmetries = setup.symmetries;
+  if (WarmStart(setup, args.flags, solver, result, &cache)) {
+    stored.start_solutions = {solver.solutions().representative(0)};
+    WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
+    return Finish(dir, setup, solver, result, args.flags, args.certify, finish, cache, args.svg);
+  }
+
+  // A first solution at the user's task: a random complex start pair tracked to it.
+  const Evaluator evaluator(setup.system);
+  Tracker tracker(evaluator);
+  RandomStream rng(args.flags.seed, 11);
+  std::optional<VectorXc> start;
+  for (int attempt = 0; attempt < 20 && !start; ++attempt) {
+    const StartPair pair = setup.make_start_pair(rng);
+    const PathResult path = tracker.Track(pair.x, pair.p, setup.target);
+    if (path.status == PathStatus::kSuccess && path.condition < options.max_condition) {
+      start = path.x;
+    }
+  }
+  if (!start) {
+    std::fprintf(stderr,
+                 "%s: no regular solution could be reached at this task (is it in a special "
+                 "position, e.g. points on a line or a circle?)\n",
+                 args.task_path.c_str());
+    return kExitRuntimeFailure;
+  }
+  stored.start_solutions = {*start};
+  WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
+
+  result = RunMonodromy(solver, args.flags, dir, setup.target, {*start}, nullptr);
+  return Finish(dir, setup, solver, result, args.flags, args.certify, finish, cache, args.svg);
+}
+
+int ResumeMechanism(const std::string& directory, const MonodromyFlags& flags,
+                    const CertifyFlags& certify, const MechanismSetup& setup,
+                    const MechanismFinish& finish) {
+  nlohmann::json run = nlohmann::json::object();
+  if (Expected<std::string> text = ReadTextFile((fs::path(directory) / "run.json").string())) {
+    run = nlohmann::json::parse(*text, nullptr, false);
+    if (!run.is_object()) run = nlohmann::json::object();
+  }
+  std::error_code ec;
+  if (!fs::exists(fs::path(directory) / kCheckpointFile, ec)) {
+    // A warm-started run that certified at once never ran monodromy, so it left no checkpoint.
+    if (Expected<std::string> text = ReadTextFile((fs::path(directory) / "summary.json").string())) {
+      const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, false);
+      if (summary.is_object() && summary.contains("warm_start") &&
+          summary["warm_start"].value("used", false)) {
+        std::fprintf(stderr,
+                     "%s: nothing to resume: the run was warm-started from the solution cache "
+                     "and finished without monodromy\n",
+                     directory.c_str());
+        return kExitOk;
+      }
+    }
+  }
+  const std::optional<MonodromyState> state = LoadCheckpoint(directory, setup.system, flags.seed);
+  if (!state) return kExitBadInput;
+  MonodromySolver solver(setup.system, setup.symmetries, flags.ToOptions());
+  MonodromyRunResult result = ResumeRun(solver, flags, directory, *state);
+  MechanismSetup resumed = setup;
+  resumed.target = state->base_parameters;
+  CacheUse cache = CacheFor(CacheFlags::FromJson(run.value("cache", nlohmann::json())), resumed);
+  if (cache.warm_message.empty()) cache.warm_message = "resumed run";
+  return Finish(directory, resumed, solver, result, flags, certify, finish, cache,
+                run.value("svg", 0));
+}
+
+}  // namespace synth::cli
