@@ -1,18 +1,19 @@
-# A second instance of Alt's nine-point problem (same shape as alt-nine-points.yaml, for the
-# warm-start benchmark bench/warm_start_alt.sh): nine points on the coupler curve of another
-# made-up crank-rocker, A = (2, -3), B = (37, 4), C = A + 9·(cos 2.2, sin 2.2)
-# = (-3.2965, 4.2765), D = (33, 30), coupler point P = (12, 44) at the first point; crank
-# AC = 9, rocker BD = 26.31, coupler CD = 44.49, ground AB = 35.69 (Grashof). The points are
-# its coupler point at crank rotations 0, 0.65, ..., 5.2 rad from the first configuration.
+# A second instance of Alt's nine-point problem (the shape of alt-nine-points.yaml), for the
+# warm-start benchmark bench/warm_start_alt.sh: nine points on the coupler curve of another
+# made-up crank-rocker, A = (-3, 1), B = (36, -2), C = A + 11·(cos 1.6, sin 1.6)
+# = (-3.3212, 11.9953), D = (31, 27), coupler point P = (9, 41) at the first point; crank
+# AC = 11, rocker BD = 29.43, coupler CD = 37.46, ground AB = 39.12 (Grashof: the crank turns
+# fully). The points are its coupler point at crank rotations 0, 0.7, ..., 5.6 rad from the
+# first configuration. All 8652 solutions are regular here (1442 classes).
 mechanism: fourbar
 units: mm
 points:
-  - [12, 44]
-  - [5.0890182073999846, 40.512100733945445]
-  - [0.13796188204479165, 35.900399055461619]
-  - [-1.9968056159528818, 31.945504322633393]
-  - [-0.75870783077537052, 30.453461439700249]
-  - [4.62744482746435, 32.768184657137951]
-  - [14.336412230157892, 37.784388069301748]
-  - [22.547961658619883, 41.737243563911811]
-  - [22.551884683698241, 44.282984594862683]
+  - [9, 41]
+  - [1.5255957760540184, 38.401243649425538]
+  - [-5.1413787493305048, 32.826846899054019]
+  - [-9.1058355415453001, 26.51976039296094]
+  - [-9.4254388228577373, 21.898174398350413]
+  - [-5.6403444945754417, 21.587287155501507]
+  - [2.3526380391373323, 27.095604355888977]
+  - [11.401962409848791, 34.666351398392059]
+  - [13.665258449412288, 39.623745699154583]

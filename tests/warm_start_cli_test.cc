@@ -88,8 +88,8 @@ std::vector<Joints> LinkageJoints(const fs::path& out) {
 }
 
 double JointDistance(const Joints& u, const Joints& v) {
-  return std::max({(u.A - v.A).norm(), (u.B - v.B).norm(), (u.C - v.C).norm(),
-                   (u.D - v.D).norm()}) /
+  return std::max(
+             {(u.A - v.A).norm(), (u.B - v.B).norm(), (u.C - v.C).norm(), (u.D - v.D).norm()}) /
          kScale;
 }
 
@@ -144,9 +144,8 @@ TEST(WarmStart, SecondTaskOfTheSameShapeIsWarmStartedAndGivesTheColdLinkages) {
   EXPECT_GT(summary["linkages"].get<int>(), 0);
 
   // The same linkages as a cold run of the second task.
-  const CommandResult reference =
-      RunSynth("fourbar " + second + " --quiet --seed 1 --no-cache --out " +
-               (dir / "reference").string());
+  const CommandResult reference = RunSynth(
+      "fourbar " + second + " --quiet --seed 1 --no-cache --out " + (dir / "reference").string());
   ASSERT_EQ(reference.exit_code, 0) << reference.output;
   const nlohmann::json reference_summary = ReadSummary(dir / "reference");
   EXPECT_EQ(reference_summary["warm_start"]["used"], false);

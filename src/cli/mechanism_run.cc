@@ -52,8 +52,7 @@ nlohmann::json WarmStartJson(const CacheUse& use) {
 }
 
 nlohmann::json CacheStoreJson(const CacheUse& use) {
-  nlohmann::json json = {{"cache", CachePathJson(use)},
-                         {"written", use.stored}};
+  nlohmann::json json = {{"cache", CachePathJson(use)}, {"written", use.stored}};
   if (!use.store_message.empty()) json["message"] = use.store_message;
   return json;
 }
@@ -72,8 +71,8 @@ CacheUse CacheFor(const CacheFlags& flags, const MechanismSetup& setup) {
         "no cache directory (neither --cache, XDG_CACHE_HOME nor HOME is set)";
     return use;
   }
-  use.path = SolutionCachePath(directory, setup.command,
-                               SystemIdentity(setup.system, setup.symmetries));
+  use.path =
+      SolutionCachePath(directory, setup.command, SystemIdentity(setup.system, setup.symmetries));
   return use;
 }
 
@@ -156,9 +155,8 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   state.stale = std::max(flags.stale_loops, 1);
   result.summary = solver.Resume(state, {}, nullptr);
   if (result.summary.points != entry->points) {
-    return fall_back("the solution set at the task holds " +
-                     std::to_string(result.summary.points) + " points, the entry " +
-                     std::to_string(entry->points));
+    return fall_back("the solution set at the task holds " + std::to_string(result.summary.points) +
+                     " points, the entry " + std::to_string(entry->points));
   }
   result.summary.termination = MonodromyTermination::kNotRun;
   result.summary.message = "warm start from the solution cache (one parameter homotopy)";
@@ -192,14 +190,13 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
 
   std::vector<VectorXc> representatives;
   for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
-  const ParameterHomotopyResult homotopy = TrackParameterHomotopy(
-      setup.system, setup.symmetries, representatives, base, point, HomotopyOptions(flags),
-      &InterruptFlag());
+  const ParameterHomotopyResult homotopy =
+      TrackParameterHomotopy(setup.system, setup.symmetries, representatives, base, point,
+                             HomotopyOptions(flags), &InterruptFlag());
   const ParameterHomotopySummary& h = homotopy.summary;
   if (!h.succeeded() || h.points != set.num_points()) {
     use->store_message = h.succeeded() ? "the moved set holds " + std::to_string(h.points) +
-                                             " points, not " +
-                                             std::to_string(set.num_points())
+                                             " points, not " + std::to_string(set.num_points())
                                        : h.message;
     std::fprintf(stderr, "not cached: moving the solutions to the cache point failed: %s\n",
                  use->store_message.c_str());
@@ -353,7 +350,8 @@ int ResumeMechanism(const std::string& directory, const MonodromyFlags& flags,
   std::error_code ec;
   if (!fs::exists(fs::path(directory) / kCheckpointFile, ec)) {
     // A warm-started run that certified at once never ran monodromy, so it left no checkpoint.
-    if (Expected<std::string> text = ReadTextFile((fs::path(directory) / "summary.json").string())) {
+    if (Expected<std::string> text =
+            ReadTextFile((fs::path(directory) / "summary.json").string())) {
       const nlohmann::json summary = nlohmann::json::parse(*text, nullptr, false);
       if (summary.is_object() && summary.contains("warm_start") &&
           summary["warm_start"].value("used", false)) {

@@ -88,8 +88,8 @@ bool CacheParser::NextLine(std::string_view expected) {
   if (pos_ >= text_.size()) {
     ++line_number_;
     line_ = rest_ = {};
-    return Fail(0, "unexpected end of file (truncated cache file?): expected " +
-                       std::string(expected));
+    return Fail(
+        0, "unexpected end of file (truncated cache file?): expected " + std::string(expected));
   }
   line_start_ = pos_;
   const std::size_t end = text_.find('\n', pos_);
@@ -153,17 +153,16 @@ bool CacheParser::ReadInt(std::string_view what, std::int64_t max, std::int64_t*
 bool CacheParser::ReadComplexes(std::int64_t count, std::string_view what, VectorXc* out) {
   // 2·count fields need at least 4·count − 1 bytes: a corrupted count allocates nothing.
   if (static_cast<std::int64_t>(rest_.size()) + 1 < 4 * count) {
-    return Fail(static_cast<int>(line_.size()) + 1,
-                "expected " + std::to_string(2 * count) + " numbers (" + std::string(what) +
-                    " as re im pairs); the line is too short");
+    return Fail(static_cast<int>(line_.size()) + 1, "expected " + std::to_string(2 * count) +
+                                                        " numbers (" + std::string(what) +
+                                                        " as re im pairs); the line is too short");
   }
   out->resize(static_cast<Eigen::Index>(count));
   for (std::int64_t k = 0; k < count; ++k) {
     double parts[2];
     for (double& part : parts) {
       const std::string_view field = NextField();
-      const std::optional<double> value =
-          field.empty() ? std::nullopt : ParseNumber(field);
+      const std::optional<double> value = field.empty() ? std::nullopt : ParseNumber(field);
       if (!value) {
         return Fail(field.empty() ? static_cast<int>(line_.size()) + 1 : Column(field),
                     "expected " + std::to_string(2 * count) + " numbers (" + std::string(what) +
@@ -296,8 +295,7 @@ std::string SolutionCachePath(const std::string& directory, const std::string& c
 }
 
 std::string FormatSolutionCache(const SolutionCacheEntry& entry) {
-  const Eigen::Index dim =
-      entry.representatives.empty() ? 0 : entry.representatives.front().size();
+  const Eigen::Index dim = entry.representatives.empty() ? 0 : entry.representatives.front().size();
   std::string out;
   out.reserve(64 + static_cast<std::size_t>(entry.representatives.size()) *
                        static_cast<std::size_t>(dim) * 48);

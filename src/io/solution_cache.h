@@ -41,9 +41,9 @@ namespace synth {
 inline constexpr int kSolutionCacheVersion = 1;
 
 struct SolutionCacheEntry {
-  std::string command;     // the mechanism command that wrote it
-  std::string identity;    // SystemIdentity of its system
-  VectorXc parameters;     // the random complex point p_c the set is stored at
+  std::string command;                    // the mechanism command that wrote it
+  std::string identity;                   // SystemIdentity of its system
+  VectorXc parameters;                    // the random complex point p_c the set is stored at
   std::vector<VectorXc> representatives;  // one solution per class, at p_c
   std::int64_t points = 0;                // points of the orbit closure
 };

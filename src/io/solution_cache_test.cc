@@ -164,8 +164,7 @@ TEST(SolutionCache, RejectsGarbageNamingLineAndSection) {
   version.replace(0, std::string("synth-solution-cache 1").size(), "synth-solution-cache 9");
   const Expected<SolutionCacheEntry> future = ParseSolutionCache(version, "x.txt");
   ASSERT_FALSE(future.has_value());
-  EXPECT_NE(future.error().front().message.find("unsupported cache version 9"),
-            std::string::npos);
+  EXPECT_NE(future.error().front().message.find("unsupported cache version 9"), std::string::npos);
 }
 
 TEST(SolutionCache, ChoosesTheDirectoryByTheXdgRule) {

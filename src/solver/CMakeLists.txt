@@ -4,6 +4,7 @@ synth_add_library(NAME solver
   DEPS synth_core Threads::Threads)
 synth_add_test(NAME solver_test
   SRCS expression_test.cc evaluator_test.cc block_solver_test.cc tracker_test.cc monodromy_test.cc certify_test.cc trace_test_test.cc
+       parameter_homotopy_test.cc
   DEPS synth_solver)
 # errno is never read; without it the square roots of the block solver vectorize.
 set_source_files_properties(block_solver.cc PROPERTIES COMPILE_OPTIONS -fno-math-errno)

@@ -1,11 +1,10 @@
 #include "src/solver/parameter_homotopy.h"
 
-#include "src/core/random.h"
 #include "src/solver/evaluator.h"
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
+#include <iterator>
 #include <memory>
 #include <sstream>
 #include <thread>
@@ -14,6 +13,24 @@ namespace synth {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+// Tracks `start` along the polygon `route` (parameter points) into r; the step counts are
+// summed over the legs.
+void TrackPolygon(Tracker& tracker, const VectorXc& start, const std::vector<VectorXc>& route,
+                  VectorXc& x, PathResult& r) {
+  int accepted = 0;
+  int rejected = 0;
+  x = start;
+  for (std::size_t leg = 0; leg + 1 < route.size(); ++leg) {
+    tracker.Track(x, route[leg], route[leg + 1], r);
+    accepted += r.accepted_steps;
+    rejected += r.rejected_steps;
+    if (r.status != PathStatus::kSuccess) break;
+    x = r.x;
+  }
+  r.accepted_steps = accepted;
+  r.rejected_steps = rejected;
+}
 
 // Tracks starts[i] for every i in `which` into results[i] along the polygon `route` (parameter
 // points, the first p0 and the last p1), with one tracker per thread. Returns false when the
@@ -33,19 +50,7 @@ bool TrackAll(const Evaluator& evaluator, const TrackerOptions& tracker_options,
       const std::size_t k = next.fetch_add(1);
       if (k >= which.size()) break;
       const std::size_t i = static_cast<std::size_t>(which[k]);
-      PathResult& r = results[i];
-      int accepted = 0;
-      int rejected = 0;
-      x = starts[i];
-      for (std::size_t leg = 0; leg + 1 < route.size(); ++leg) {
-        tracker.Track(x, route[leg], route[leg + 1], r);
-        accepted += r.accepted_steps;
-        rejected += r.rejected_steps;
-        if (r.status != PathStatus::kSuccess) break;
-        x = r.x;
-      }
-      r.accepted_steps = accepted;
-      r.rejected_steps = rejected;
+      TrackPolygon(tracker, starts[i], route, x, results[i]);
     }
   };
   const int count = std::max(1, std::min(threads, static_cast<int>(which.size())));
@@ -55,68 +60,40 @@ bool TrackAll(const Evaluator& evaluator, const TrackerOptions& tracker_options,
   return !interrupted();
 }
 
-// A random complex point near the middle of the segment p0 → p1, for detours: coordinate i is
-// (p0_i + p1_i)/2 + max(|p0_i|, |p1_i|, floor)/2 · z with z complex normal, floor a tenth of
-// the root-mean-square of the endpoints.
-VectorXc DetourPoint(const VectorXc& p0, const VectorXc& p1, RandomStream& rng) {
-  const Eigen::Index m = p0.size();
-  const double rms =
-      m > 0 ? std::sqrt((p0.squaredNorm() + p1.squaredNorm()) / (2.0 * static_cast<double>(m)))
-            : 1.0;
-  const double floor = std::max(0.1 * rms, 1e-12);
-  VectorXc q(m);
-  for (Eigen::Index i = 0; i < m; ++i) {
-    const double scale = std::max({std::abs(p0[i]), std::abs(p1[i]), floor});
-    q[i] = 0.5 * (p0[i] + p1[i]) + 0.5 * scale * rng.ComplexNormal();
-  }
-  return q;
+bool Regular(const PathResult& r, double max_condition) {
+  return r.status == PathStatus::kSuccess && r.condition < max_condition;
 }
 
-struct Verdict {
-  std::vector<int> suspicious;  // starts whose paths failed, ended singular, or coincide
-  std::int64_t failed = 0;
-  std::int64_t singular = 0;
-  std::int64_t coincident = 0;
-};
-
-// Inserts the regular endpoints into `set` (at parameters p1) in start order and records what
-// is wrong.
-Verdict Judge(const std::vector<PathResult>& results, const VectorXc& p1, double max_condition,
-              SolutionSet& set) {
-  Verdict verdict;
+// The starts whose paths did not end in a regular solution, or whose endpoint is a solution
+// (modulo the symmetries) that another start's path also reached; in start order.
+std::vector<int> Suspicious(const PolynomialSystem& system,
+                            const std::vector<SymmetryMap>& symmetries,
+                            const std::vector<PathResult>& results, const VectorXc& p1,
+                            const ParameterHomotopyOptions& options) {
+  SolutionSet set(system, symmetries, options.tolerance, options.seed);
   std::vector<int> start_of_class;
   std::vector<char> flagged(results.size(), 0);
-  auto flag = [&](int i) {
-    if (!flagged[static_cast<std::size_t>(i)]) {
-      flagged[static_cast<std::size_t>(i)] = 1;
-      verdict.suspicious.push_back(i);
-    }
-  };
   for (std::size_t i = 0; i < results.size(); ++i) {
     const PathResult& r = results[i];
-    const int start = static_cast<int>(i);
-    if (r.status != PathStatus::kSuccess || !(r.condition < max_condition)) {
-      ++verdict.failed;
-      if (r.status == PathStatus::kSingular ||
-          (r.status == PathStatus::kSuccess && !(r.condition < max_condition))) {
-        ++verdict.singular;
-      }
-      flag(start);
+    if (!Regular(r, options.max_condition)) {
+      flagged[i] = 1;
       continue;
     }
     const double accuracy = AccuracyFromCondition(r.condition);
     const int known = set.FindClass(r.x, accuracy);
     if (known >= 0) {
-      ++verdict.coincident;
-      flag(start_of_class[static_cast<std::size_t>(known)]);
-      flag(start);
+      flagged[i] = 1;
+      flagged[static_cast<std::size_t>(start_of_class[static_cast<std::size_t>(known)])] = 1;
       continue;
     }
     set.InsertClass(r.x, p1, accuracy);
-    start_of_class.push_back(start);
+    start_of_class.push_back(static_cast<int>(i));
   }
-  std::sort(verdict.suspicious.begin(), verdict.suspicious.end());
-  return verdict;
+  std::vector<int> suspicious;
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    if (flagged[i]) suspicious.push_back(static_cast<int>(i));
+  }
+  return suspicious;
 }
 
 }  // namespace
@@ -137,10 +114,14 @@ bool ParameterHomotopyOptions::Validate(std::string* why) const {
 
 std::string_view ToString(ParameterHomotopyTermination termination) {
   switch (termination) {
-    case ParameterHomotopyTermination::kNotRun: return "not_run";
-    case ParameterHomotopyTermination::kSuccess: return "success";
-    case ParameterHomotopyTermination::kFailed: return "failed";
-    case ParameterHomotopyTermination::kInterrupted: return "interrupted";
+    case ParameterHomotopyTermination::kNotRun:
+      return "not_run";
+    case ParameterHomotopyTermination::kSuccess:
+      return "success";
+    case ParameterHomotopyTermination::kFailed:
+      return "failed";
+    case ParameterHomotopyTermination::kInterrupted:
+      return "interrupted";
   }
   return "unknown";
 }
@@ -164,8 +145,8 @@ ParameterHomotopyResult TrackParameterHomotopy(const PolynomialSystem& system,
   const auto t0 = Clock::now();
   ParameterHomotopyResult result;
   ParameterHomotopySummary& summary = result.summary;
-  int threads = options.threads > 0 ? options.threads
-                                    : static_cast<int>(std::thread::hardware_concurrency());
+  int threads =
+      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
   summary.threads = std::max(threads, 1);
   summary.paths = static_cast<std::int64_t>(starts.size());
   auto finish = [&](ParameterHomotopyTermination termination) {
@@ -184,59 +165,110 @@ ParameterHomotopyResult TrackParameterHomotopy(const PolynomialSystem& system,
   result.paths.resize(starts.size());
   std::vector<int> all(starts.size());
   for (std::size_t i = 0; i < starts.size(); ++i) all[i] = static_cast<int>(i);
-  auto judge = [&]() {
-    result.solutions.emplace(system, symmetries, options.tolerance, options.seed);
-    return Judge(result.paths, p1, options.max_condition, *result.solutions);
-  };
   auto interrupted = [&]() {
     summary.message = "interrupted";
-    result.solutions.reset();
     return finish(ParameterHomotopyTermination::kInterrupted);
   };
-  // Route 0 is the segment; routes 1..detours pass through a random point q. Every path of one
-  // attempt takes the same route: two routes differ by a monodromy loop, which permutes the
-  // endpoints, so mixing them could send two starts to one solution and miss another.
+  if (!TrackAll(evaluator, tracker_options, summary.threads, starts, all, {p0, p1}, result.paths,
+                interrupt)) {
+    return interrupted();
+  }
+  std::vector<int> suspicious = Suspicious(system, symmetries, result.paths, p1, options);
   const TrackerOptions strict = tracker_options.Stricter();
-  RandomStream rng(options.seed, 0xde7042);
-  Verdict verdict;
-  for (int route_index = 0; route_index <= options.detours; ++route_index) {
-    std::vector<VectorXc> route = {p0, p1};
-    if (route_index > 0) {
-      route = {p0, DetourPoint(p0, p1, rng), p1};
-      summary.retracked += summary.paths;
-      ++summary.detours;
-    }
-    if (!TrackAll(evaluator, tracker_options, summary.threads, starts, all, route, result.paths,
+  if (!suspicious.empty() && options.retrack) {
+    // Second tries along the segment with stricter step control.
+    summary.retracked += static_cast<std::int64_t>(suspicious.size());
+    if (!TrackAll(evaluator, strict, summary.threads, starts, suspicious, {p0, p1}, result.paths,
                   interrupt)) {
       return interrupted();
     }
-    verdict = judge();
-    if (!verdict.suspicious.empty() && options.retrack) {
-      // Second tries along the same route with stricter step control.
-      summary.retracked += static_cast<std::int64_t>(verdict.suspicious.size());
-      if (!TrackAll(evaluator, strict, summary.threads, starts, verdict.suspicious, route,
-                    result.paths, interrupt)) {
-        return interrupted();
-      }
-      verdict = judge();
-    }
-    if (verdict.suspicious.empty() || !options.retrack) break;
+    suspicious = Suspicious(system, symmetries, result.paths, p1, options);
   }
-  summary.failed = verdict.failed;
-  summary.singular = verdict.singular;
-  summary.coincident = verdict.coincident;
+
+  // The set of every endpoint that is regular and reached by one start only.
+  result.solutions.emplace(system, symmetries, options.tolerance, options.seed);
+  std::vector<char> is_suspicious(starts.size(), 0);
+  for (int i : suspicious) is_suspicious[static_cast<std::size_t>(i)] = 1;
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    if (is_suspicious[i]) continue;
+    const PathResult& r = result.paths[i];
+    result.solutions->InsertClass(r.x, p1, AccuracyFromCondition(r.condition));
+  }
+  // Second tries for the rest, in start order (see the header): the start's other orbit
+  // points along the segment, then bumps around where the path stopped (or triangles after a
+  // coincidence), each for every orbit point.
+  constexpr double kBumps[] = {0.002, -0.002, 0.01, -0.01, 0.05, -0.05};
+  constexpr double kTriangles[] = {0.05, -0.05, 0.2, -0.2, 0.5, -0.5};
+  auto at = [&](Complex t) -> VectorXc { return p0 + t * (p1 - p0); };
+  Tracker tracker(evaluator, strict);
+  VectorXc x;
+  const int tries = std::min(options.detours, static_cast<int>(std::size(kBumps)));
+  for (int i : suspicious) {
+    if (!options.retrack) break;
+    if (interrupt != nullptr && interrupt->load(std::memory_order_relaxed)) {
+      result.solutions.reset();
+      return interrupted();
+    }
+    PathResult& r = result.paths[static_cast<std::size_t>(i)];
+    const bool stopped = r.status != PathStatus::kSuccess;
+    const double s = r.s;
+    SolutionSet orbit(system, symmetries, options.tolerance, options.seed);
+    orbit.InsertClass(starts[static_cast<std::size_t>(i)], p0);
+    auto take = [&](const PathResult& path) {
+      if (!Regular(path, options.max_condition)) return false;
+      const double accuracy = AccuracyFromCondition(path.condition);
+      if (result.solutions->FindClass(path.x, accuracy) >= 0) return false;
+      result.solutions->InsertClass(path.x, p1, accuracy);
+      is_suspicious[static_cast<std::size_t>(i)] = 0;
+      r = path;
+      return true;
+    };
+    bool taken = false;
+    for (int k = -1; k < tries && !taken; ++k) {
+      std::vector<VectorXc> route = {p0, p1};
+      if (k >= 0 && stopped) {
+        const double d = std::abs(kBumps[k]);
+        route = {p0, at(std::max(s - d, 0.0)), at(Complex(s, kBumps[k])), at(std::min(s + d, 1.0)),
+                 p1};
+      } else if (k >= 0) {
+        route = {p0, at(Complex(0.5, kTriangles[k])), p1};
+      }
+      for (int member : orbit.class_points(0)) {
+        if (k < 0 && member == 0) continue;  // the representative on the segment: done above
+        PathResult path;
+        TrackPolygon(tracker, orbit.point(member), route, x, path);
+        ++summary.detours;
+        if (take(path)) {
+          taken = true;
+          break;
+        }
+      }
+    }
+  }
+  for (int i : suspicious) {
+    if (!is_suspicious[static_cast<std::size_t>(i)]) continue;
+    const PathResult& r = result.paths[static_cast<std::size_t>(i)];
+    if (!Regular(r, options.max_condition)) {
+      ++summary.failed;
+      if (r.status == PathStatus::kSingular || r.status == PathStatus::kSuccess) {
+        ++summary.singular;
+      }
+    } else {
+      ++summary.coincident;
+    }
+  }
   summary.points = result.solutions->num_points();
-  if (verdict.failed == 0 && verdict.coincident == 0) {
+  if (summary.failed == 0 && summary.coincident == 0) {
     return finish(ParameterHomotopyTermination::kSuccess);
   }
   std::ostringstream why;
-  if (verdict.failed > 0) {
-    why << verdict.failed << " of " << summary.paths << " paths did not reach a regular solution";
-    if (verdict.singular > 0) why << " (" << verdict.singular << " singular)";
+  if (summary.failed > 0) {
+    why << summary.failed << " of " << summary.paths << " paths did not reach a regular solution";
+    if (summary.singular > 0) why << " (" << summary.singular << " singular)";
   }
-  if (verdict.coincident > 0) {
-    if (verdict.failed > 0) why << "; ";
-    why << verdict.coincident << " endpoints coincide with another (path jumping)";
+  if (summary.coincident > 0) {
+    if (summary.failed > 0) why << "; ";
+    why << summary.coincident << " endpoints coincide with another (path jumping)";
   }
   summary.message = why.str();
   result.solutions.reset();

@@ -8,14 +8,21 @@
 // The run checks what a complete set needs: every path succeeded, every endpoint has a
 // Jacobian condition estimate below max_condition, and no two endpoints are one solution
 // modulo the symmetry maps (which commute with the homotopy, so the endpoints' orbits are the
-// classes at p1). Paths that fail a check are re-tracked with stricter step control
-// (TrackerOptions::Stricter) along the same route. When some still fail, every start is
-// tracked again along a detour p0 → q → p1 through a random complex point q near the segment's
-// middle (a segment that passes close to a parameter where a solution goes to infinity makes
-// one path fail; a detour avoids it), up to `detours` times. One attempt uses one route for
-// all paths: two routes differ by a monodromy loop, which permutes the endpoints, so mixing
-// routes could send two starts to one solution. Paths are independent and the verdict is
-// formed in start order, so the result does not depend on the thread count.
+// classes at p1). Paths that fail a check get second tries, in start order:
+//  * the segment again with stricter step control (TrackerOptions::Stricter);
+//  * the other points of the start's orbit: they end in the same class, and one of them may
+//    be well conditioned where the representative's endpoint is not (the cognate labellings
+//    of a linkage differ in size);
+//  * detours in the complex line p(t) = p0 + t·(p1 − p0) (the segment is t in [0, 1]): a path
+//    that stopped at s takes a bump 0 → s − δ → s ± iδ → s + δ → 1 around that place. The
+//    side away from the branch point that stopped it is homotopic to the segment and gives the
+//    segment's endpoint; the other side gives the nearly meeting path's endpoint, which is
+//    already known. A path whose endpoint coincided with another takes a triangle
+//    0 → 1/2 ± ih → 1.
+// An endpoint is taken when it is regular and not yet known. The verdict checks that the
+// endpoints are distinct regular solutions, so n classes at p1 are the whole fibre whatever
+// routes were taken. Paths are independent and second tries go in start order, so the result
+// does not depend on the thread count.
 #pragma once
 
 #include "src/core/types.h"
@@ -39,11 +46,11 @@ struct ParameterHomotopyOptions {
   double max_condition = 1e10;
   // Relative radius for identifying two endpoints (as MonodromyOptions::tolerance).
   double tolerance = 1e-8;
-  // Re-track failed, singular or coinciding paths with TrackerOptions::Stricter() along the
-  // same route, and when some still fail track everything along up to `detours` detours.
+  // Give failed, singular or coinciding paths the second tries above; `detours` bumps (δ =
+  // 0.002, 0.01, 0.05 on either side) or triangles (h = 0.05, 0.2, 0.5) each, at most 6.
   bool retrack = true;
-  int detours = 3;
-  // Seed of the detour points and of the solution set's random projection.
+  int detours = 6;
+  // Seed of the solution sets' random projection (it does not change the result).
   std::uint64_t seed = 1;
   TrackerOptions tracker;
 
@@ -61,14 +68,14 @@ std::string_view ToString(ParameterHomotopyTermination termination);
 
 struct ParameterHomotopySummary {
   ParameterHomotopyTermination termination = ParameterHomotopyTermination::kNotRun;
-  std::string message;         // why it failed (empty on success)
-  std::int64_t paths = 0;      // starts tracked
-  std::int64_t failed = 0;     // paths that did not end in a regular solution (after re-tracking)
-  std::int64_t singular = 0;   // of those: endpoints with condition ≥ max_condition
-  std::int64_t coincident = 0; // endpoints equal to an earlier one (modulo the symmetries)
-  std::int64_t retracked = 0;  // paths tracked again (stricter options or detours), summed
-  int detours = 0;             // detour routes taken
-  std::int64_t points = 0;     // points of the endpoints' orbit closure
+  std::string message;          // why it failed (empty on success)
+  std::int64_t paths = 0;       // starts tracked
+  std::int64_t failed = 0;      // paths that did not end in a regular solution (after re-tracking)
+  std::int64_t singular = 0;    // of those: endpoints with condition ≥ max_condition
+  std::int64_t coincident = 0;  // endpoints equal to an earlier one (modulo the symmetries)
+  std::int64_t retracked = 0;   // paths tracked again with stricter options
+  std::int64_t detours = 0;     // orbit-member and detour paths tracked
+  std::int64_t points = 0;      // points of the endpoints' orbit closure
   int threads = 0;
   double wall_seconds = 0;
 
