@@ -955,50 +955,8 @@ double BlockSolver::ReciprocalCondition() {
       norm1_ = std::max(norm1_, column);
     }
   }
-  auto norm1 = [n](const Complex* v) {
-    double sum = 0.0;
-    for (int i = 0; i < n; ++i) sum += Modulus(v[i]);
-    return sum;
-  };
-  // Hager–Higham: maximize ‖A⁻¹ξ‖₁ over ‖ξ‖_∞ = 1 by a few gradient steps.
-  for (int i = 0; i < n; ++i) x[i] = Complex(1.0 / n);
-  Solve(x, x, false);
-  double estimate = norm1(x);
-  if (n > 1) {
-    int previous = -1;
-    for (int iteration = 0; iteration < 5; ++iteration) {
-      for (int i = 0; i < n; ++i) {
-        const double m = Modulus(x[i]);
-        x[i] = m > 0.0 ? x[i] / m : Complex(1.0);
-      }
-      SolveAdjoint(x, x);
-      int j = 0;
-      double best = -1.0;
-      for (int i = 0; i < n; ++i) {
-        const double m = Modulus(x[i]);
-        if (m > best) {
-          best = m;
-          j = i;
-        }
-      }
-      if (j == previous) break;
-      previous = j;
-      for (int i = 0; i < n; ++i) x[i] = 0.0;
-      x[j] = 1.0;
-      Solve(x, x, false);
-      const double next = norm1(x);
-      if (next <= estimate) break;
-      estimate = next;
-    }
-    // Higham's extra vector with alternating signs guards against underestimates.
-    double alternating = 1.0;
-    for (int i = 0; i < n; ++i) {
-      x[i] = Complex(alternating * (1.0 + static_cast<double>(i) / (n - 1)));
-      alternating = -alternating;
-    }
-    Solve(x, x, false);
-    estimate = std::max(estimate, 2.0 * norm1(x) / (3.0 * n));
-  }
+  const double estimate = EstimateInverseNorm1(
+      n, x, [this](Complex* v) { Solve(v, v, false); }, [this](Complex* v) { SolveAdjoint(v, v); });
   if (!(estimate > 0.0) || !std::isfinite(estimate) || !(norm1_ > 0.0)) return 0.0;
   return 1.0 / (norm1_ * estimate);
 }

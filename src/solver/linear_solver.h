@@ -15,6 +15,59 @@
 
 namespace synth {
 
+// Hager–Higham estimate of ‖A⁻¹‖₁ (Higham, "FORTRAN codes for estimating the one-norm of a
+// real or complex matrix", ACM TOMS 14(4), 1988; LAPACK's zlacon): a few gradient steps that
+// maximize ‖A⁻¹ξ‖₁ over ‖ξ‖_∞ = 1, plus Higham's alternating vector against underestimates.
+// `solve(v)` overwrites v by A⁻¹v and `solve_adjoint(v)` by A⁻ᴴv; x is a workspace of n.
+// Moduli are |re| + |im| (LAPACK's izamax), which changes the estimate by at most √2.
+template <typename SolveFn, typename SolveAdjointFn>
+double EstimateInverseNorm1(int n, Complex* x, SolveFn solve, SolveAdjointFn solve_adjoint) {
+  auto modulus = [](Complex z) { return std::abs(z.real()) + std::abs(z.imag()); };
+  auto norm1 = [&](const Complex* v) {
+    double sum = 0.0;
+    for (int i = 0; i < n; ++i) sum += modulus(v[i]);
+    return sum;
+  };
+  for (int i = 0; i < n; ++i) x[i] = Complex(1.0 / n);
+  solve(x);
+  double estimate = norm1(x);
+  if (n > 1) {
+    int previous = -1;
+    for (int iteration = 0; iteration < 5; ++iteration) {
+      for (int i = 0; i < n; ++i) {
+        const double m = modulus(x[i]);
+        x[i] = m > 0.0 ? x[i] / m : Complex(1.0);
+      }
+      solve_adjoint(x);
+      int j = 0;
+      double best = -1.0;
+      for (int i = 0; i < n; ++i) {
+        const double m = modulus(x[i]);
+        if (m > best) {
+          best = m;
+          j = i;
+        }
+      }
+      if (j == previous) break;
+      previous = j;
+      for (int i = 0; i < n; ++i) x[i] = 0.0;
+      x[j] = 1.0;
+      solve(x);
+      const double next = norm1(x);
+      if (next <= estimate) break;
+      estimate = next;
+    }
+    double alternating = 1.0;
+    for (int i = 0; i < n; ++i) {
+      x[i] = Complex(alternating * (1.0 + static_cast<double>(i) / (n - 1)));
+      alternating = -alternating;
+    }
+    solve(x);
+    estimate = std::max(estimate, 2.0 * norm1(x) / (3.0 * n));
+  }
+  return estimate;
+}
+
 class LinearSolver {
  public:
   virtual ~LinearSolver() = default;
@@ -93,11 +146,11 @@ class DenseLuSolver final : public LinearSolver {
   // Nonzero spans: multipliers of column k in rows [lower_begin_[k], lower_end_[k]); column j
   // of U from row upper_begin_[j] to j.
   std::vector<int> lower_begin_, lower_end_, upper_begin_;
-  std::vector<double> work_re_, work_im_;   // scratch of Solve
-  std::vector<Complex> work_, iterate_;     // scratch of SolveAdjointInPlace and of rcond
+  std::vector<double> work_re_, work_im_;  // scratch of Solve
+  std::vector<Complex> work_, iterate_;    // scratch of SolveAdjointInPlace and of rcond
   std::vector<int> column_order_;  // column j of the factored matrix is column_order_[j] of A
   bool permuted_columns_ = false;
-  double norm1_ = 0.0;           // 1-norm of the factored matrix, on demand (−1: not yet)
+  double norm1_ = 0.0;  // 1-norm of the factored matrix, on demand (−1: not yet)
   bool ok_ = false;
 };
 
@@ -289,8 +342,8 @@ inline bool DenseLuSolver::Factor(const Complex* a) {
       im[o + i] = aj[i].imag();
     }
   }
-  ok_ = lu_detail::FactorKernel({re, im, pivots_.data(), lower_begin_.data(), lower_end_.data(),
-                                 upper_begin_.data(), n});
+  ok_ = lu_detail::FactorKernel(
+      {re, im, pivots_.data(), lower_begin_.data(), lower_end_.data(), upper_begin_.data(), n});
   return ok_;
 }
 
@@ -322,8 +375,8 @@ inline void DenseLuSolver::SolveAdjointInPlace(Complex* x) {
   // A^H z = b is U^H w = Qᵀ b, then z = S_0 E_0^H S_1 E_1^H ··· S_{n−1} E_{n−1}^H w.
   const int n = n_;
   auto entry = [this, n](int i, int k) {
-    const std::size_t o = static_cast<std::size_t>(k) * static_cast<std::size_t>(n) +
-                          static_cast<std::size_t>(i);
+    const std::size_t o =
+        static_cast<std::size_t>(k) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
     return Complex(re_[o], -im_[o]);  // conj of the stored entry (i, k)
   };
   if (permuted_columns_) {
@@ -358,8 +411,8 @@ inline double DenseLuSolver::ReciprocalCondition() {
     Complex* y = work_.data();
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
-        const std::size_t o = static_cast<std::size_t>(j) * static_cast<std::size_t>(n) +
-                              static_cast<std::size_t>(i);
+        const std::size_t o =
+            static_cast<std::size_t>(j) * static_cast<std::size_t>(n) + static_cast<std::size_t>(i);
         y[i] = i <= j ? Complex(re_[o], im_[o]) : Complex(0.0);
       }
       for (int k = n - 1; k >= 0; --k) {
@@ -379,53 +432,9 @@ inline double DenseLuSolver::ReciprocalCondition() {
       norm1_ = std::max(norm1_, column);
     }
   }
-  Complex* x = iterate_.data();
-  auto norm1 = [n](const Complex* y) {
-    double s = 0.0;
-    for (int i = 0; i < n; ++i) s += lu_detail::Modulus(y[i]);
-    return s;
-  };
-  auto sign = [n](Complex* y) {
-    for (int i = 0; i < n; ++i) {
-      const double m = lu_detail::Modulus(y[i]);
-      y[i] = m > 0 ? y[i] / m : Complex(1.0);
-    }
-  };
-  for (int i = 0; i < n; ++i) x[i] = Complex(1.0 / n);
-  Solve(x, x, false);
-  double estimate = norm1(x);
-  if (n > 1) {
-    int previous_j = -1;
-    for (int iteration = 0; iteration < 5; ++iteration) {
-      sign(x);
-      SolveAdjointInPlace(x);
-      int j = 0;
-      double best = -1.0;
-      for (int i = 0; i < n; ++i) {
-        const double m = std::abs(x[i].real());
-        if (m > best) {
-          best = m;
-          j = i;
-        }
-      }
-      if (j == previous_j) break;
-      previous_j = j;
-      for (int i = 0; i < n; ++i) x[i] = 0.0;
-      x[j] = 1.0;
-      Solve(x, x, false);
-      const double next = norm1(x);
-      if (next <= estimate) break;
-      estimate = next;
-    }
-    // Higham's alternative vector guards against the rare underestimates of the iteration.
-    double alternating = 1.0;
-    for (int i = 0; i < n; ++i) {
-      x[i] = Complex(alternating * (1.0 + static_cast<double>(i) / (n - 1)));
-      alternating = -alternating;
-    }
-    Solve(x, x, false);
-    estimate = std::max(estimate, 2.0 * norm1(x) / (3.0 * n));
-  }
+  const double estimate = EstimateInverseNorm1(
+      n, iterate_.data(), [this](Complex* v) { Solve(v, v, false); },
+      [this](Complex* v) { SolveAdjointInPlace(v); });
   if (!(estimate > 0.0) || !std::isfinite(estimate)) return 0.0;
   return 1.0 / (norm1_ * estimate);
 }
