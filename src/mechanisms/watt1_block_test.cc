@@ -7,22 +7,14 @@
 #include "src/solver/evaluator.h"
 #include "src/solver/tracker.h"
 
+#include "src/core/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
 #include <string>
-
-// Counts heap allocations so that tests can assert that the hot loop allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace synth {
 namespace {
@@ -129,7 +121,7 @@ TEST(Watt1Blocks, FactorSolveAndTrackingAllocateNothing) {
   PathResult result;
   tracker.Track(pair.x, pair.p, target, result);  // sizes result.x
 
-  const long before = g_allocations.load();
+  const long before = test_util::allocations.load();
   for (int r = 0; r < 10; ++r) {
     ASSERT_TRUE(solver.Factor(jacobian));
     solver.Solve(f, x);
@@ -137,7 +129,7 @@ TEST(Watt1Blocks, FactorSolveAndTrackingAllocateNothing) {
   }
   const double rcond = solver.ReciprocalCondition();
   tracker.Track(pair.x, pair.p, target, result);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_util::allocations.load() - before, 0);
   EXPECT_GT(rcond, 0.0);
   EXPECT_EQ(result.status, PathStatus::kSuccess);
 }

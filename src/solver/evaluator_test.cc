@@ -2,21 +2,13 @@
 
 #include "src/core/random.h"
 
+#include "src/core/allocation_counter.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cstdlib>
 #include <new>
-
-// Counts heap allocations so that tests can assert that evaluation allocates nothing.
-static std::atomic<long> g_allocations{0};
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace synth {
 namespace {
@@ -156,7 +148,7 @@ TEST(Evaluator, EvaluationAllocatesNothing) {
   VectorXc f(20);
   MatrixXc jac(20, 20), jac_p(20, 4);
   const Complex* coeffs[4] = {x.data(), x.data(), x.data(), x.data()};
-  const long before = g_allocations.load();
+  const long before = test_util::allocations.load();
   for (int rep = 0; rep < 10; ++rep) {
     evaluator.Evaluate(x.data(), p.data(), f.data(), ws);
     evaluator.EvaluateWithJacobian(x.data(), p.data(), f.data(), jac.data(), ws);
@@ -165,7 +157,7 @@ TEST(Evaluator, EvaluationAllocatesNothing) {
       evaluator.TaylorCoefficient(order, coeffs, p.data(), p.data(), f.data(), ws);
     }
   }
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(test_util::allocations.load() - before, 0);
 }
 
 }  // namespace
