@@ -13,8 +13,9 @@
 #   bench/warm_start_alt.sh [seed] [threads]     (from the repository root, after building)
 #
 # Environment: SYNTH (default build/synth); WARM_FLAGS, extra flags of steps 1 and 2 (for
-# example --no-certify, or --trace-direction ...); REUSE_CACHE=DIR skips step 1 and uses the
-# cache in DIR (filled by an earlier certified run; the cold time is then not measured).
+# example --trace-direction ...; --no-certify only with REUSE_CACHE, since only certified sets
+# are cached); REUSE_CACHE=DIR skips step 1 and uses the cache in DIR (filled by an earlier
+# certified run; the cold time is then not measured).
 set -euo pipefail
 seed=${1:-1}
 threads=${2:-2}

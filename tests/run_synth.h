@@ -16,16 +16,28 @@ struct CommandResult {
 };
 
 // Runs `SYNTH_BINARY arguments` through the shell and collects its output and exit code.
+// Each run gets an empty cache directory of its own (XDG_CACHE_HOME), removed afterwards, so
+// that no test reads or writes the user's cache and no run warm-starts from an earlier one
+// unless the test passes --cache itself.
 inline CommandResult RunSynth(const std::string& arguments) {
-  const std::string command = std::string(SYNTH_BINARY) + " " + arguments + " 2>&1";
+  static int runs = 0;
+  const std::filesystem::path cache = std::filesystem::temp_directory_path() /
+                                      ("synth_test_cache_" + std::to_string(getpid()) + "_" +
+                                       std::to_string(runs++));
+  std::filesystem::remove_all(cache);
+  std::filesystem::create_directories(cache);
+  const std::string command = "XDG_CACHE_HOME='" + cache.string() + "' " +
+                              std::string(SYNTH_BINARY) + " " + arguments + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
-  if (!pipe) return result;
-  char buffer[4096];
-  std::size_t n;
-  while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  if (pipe) {
+    char buffer[4096];
+    std::size_t n;
+    while ((n = fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+    const int status = pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  std::filesystem::remove_all(cache);
   return result;
 }
 

@@ -160,7 +160,7 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   }
   result.summary.termination = MonodromyTermination::kNotRun;
   result.summary.message = "warm start from the solution cache (one parameter homotopy)";
-  result.summary.paths_tracked = h.paths + h.retracked;
+  result.summary.paths_tracked = h.paths + h.retracked + h.detours;
   result.summary.path_failures = 0;
   result.summary.threads = h.threads;
   result.summary.wall_seconds = h.wall_seconds;
@@ -271,13 +271,16 @@ CacheFlags CacheFlags::FromJson(const nlohmann::json& json) {
 }
 
 void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args) {
-  CLI::Option* cache = app.add_option(
-      "--cache", args.cache.directory,
-      "Solution cache directory (default $XDG_CACHE_HOME/synth, else ~/.cache/synth)");
+  CLI::Option* cache =
+      app.add_option("--cache", args.cache.directory,
+                     "Solution cache directory (default $XDG_CACHE_HOME/synth, else "
+                     "~/.cache/synth; docs/warm-start.md)")
+          ->type_name("DIR");
   app.add_flag("--no-cache", args.cache.disabled,
                "Neither warm-start from the solution cache nor write to it")
       ->excludes(cache);
   app.add_option("--svg", args.svg, "After the run, draw the first N candidates (synth draw)")
+      ->type_name("N")
       ->check(CLI::PositiveNumber);
 }
 

@@ -18,7 +18,7 @@
 //   points INT                      points of the whole set (the classes' orbits together)
 //   parameters M                    then M lines "re im": p_c
 //   representatives COUNT DIM       then COUNT lines of 2·DIM numbers, one point per class
-//   checksum HEX                    FNV-1a digest of every byte before this line
+//   checksum HEX                    FNV-1a digest of every byte before this line (CR skipped)
 //   end
 //
 // The classes are the orbits of the representatives under the system's symmetry maps, so the
