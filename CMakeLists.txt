@@ -11,6 +11,7 @@ endif()
 
 option(SYNTH_BUILD_TESTS "Build the unit and integration tests" ON)
 option(SYNTH_BUILD_BENCH "Build the benchmarks in bench/" ON)
+option(SYNTH_WITH_MPI "Cluster runs over MPI (synth ... --mpi) when Open MPI is installed" ON)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
@@ -19,6 +20,16 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 QUIET)
 if(NOT CLI11_FOUND)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)
+endif()
+
+set(SYNTH_HAVE_MPI OFF)
+if(SYNTH_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)
+  if(MPI_CXX_FOUND)
+    set(SYNTH_HAVE_MPI ON)
+  else()
+    message(STATUS "MPI not found: synth is built without --mpi (apt install libopenmpi-dev)")
+  endif()
 endif()
 
 include(cmake/SynthHelpers.cmake)
@@ -30,7 +41,7 @@ if(SYNTH_BUILD_TESTS)
 endif()
 
 # Module libraries in dependency order: each may use only those before it.
-set(SYNTH_MODULES core solver estimate io mechanisms refine analysis cli)
+set(SYNTH_MODULES core solver parallel estimate io mechanisms refine analysis cli)
 foreach(module ${SYNTH_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})

@@ -8,3 +8,8 @@ if(TARGET synth_mechanisms)
   add_executable(mechanism_monodromy mechanism_monodromy.cc)
   target_link_libraries(mechanism_monodromy PRIVATE synth_mechanisms synth_estimate synth_solver)
 endif()
+
+if(TARGET synth_mechanisms AND TARGET synth_io)
+  add_executable(solution_set_memory solution_set_memory.cc)
+  target_link_libraries(solution_set_memory PRIVATE synth_io synth_mechanisms synth_solver)
+endif()

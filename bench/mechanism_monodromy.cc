@@ -5,8 +5,9 @@
 //   build/bench/mechanism_monodromy PROBLEM [seed] [threads] [max_loops]
 //
 // PROBLEM: alt (Alt's nine points; 1442 classes of 6), watt1-6 (Watt I, 6 poses, A and B
-// given; 5754), watt1-7 (7 poses, A given; 99,307 classes of 2 expected), watt1-7b (7 poses,
-// B given; 198,614 expected), watt1-8 (8 poses; about 840,300 classes of 2, an estimate). Exit status 0 when the known count is reached.
+// given; 5754), watt1-7 (7 poses, A given; classes of 2, about 17,400 estimated in
+// docs/watt1-runs.md), watt1-7b (7 poses, B given; 198,614 expected), watt1-8 (8 poses; about
+// 840,300 classes of 2, an estimate). Exit status 0 when the known count is reached.
 #include "src/estimate/capture_recapture.h"
 #include "src/mechanisms/fourbar.h"
 #include "src/mechanisms/watt1.h"
@@ -43,8 +44,9 @@ bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) 
       {"watt1-7b", Watt1Variant::kSevenPosesPivotB},
       {"watt1-8", Watt1Variant::kEightPoses}};
   // watt1-7b: the paper's count for seven poses, whose figure caption names pivot B as fixed
-  // (its table says A); without Ω every solution is its own class.
-  const std::int64_t known[] = {5754, 99307, 198614, 840300};
+  // (its table says A); without Ω every solution is its own class. watt1-7 has no known
+  // count: 17,400 is this project's estimate; watt1-8's 840,300 is the paper's estimate.
+  const std::int64_t known[] = {5754, 17400, 198614, 840300};
   for (int k = 0; k < 4; ++k) {
     if (name != watt1[k].first) continue;
     Watt1Problem p = BuildWatt1Problem(watt1[k].second);

@@ -1,5 +1,7 @@
 # Seven task poses of the Watt I six-bar of watt1-six-poses.yaml, with pivot A given (the
-# crank's pivot): 198,614 solutions in 99,307 cognate pairs (Plecnik, McCarthy & Wampler 2014).
+# crank's pivot). Solutions come in cognate pairs; runs estimate about 17,400 pairs (about
+# 35,000 solutions; docs/watt1-runs.md). The 198,614 of the literature is the problem with the
+# rocker's pivot B given: tasks/watt1-seven-poses-b.yaml.
 # The crank A-C turns by 0.45 rad from pose to pose.
 mechanism: watt1
 units: mm

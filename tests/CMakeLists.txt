@@ -35,3 +35,16 @@ if(TARGET warm_start_cli_test)
                                                          SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(warm_start_cli_test synth)
 endif()
+
+synth_add_test(NAME mpi_cli_test SRCS mpi_cli_test.cc DEPS synth_io LABELS integration)
+if(TARGET mpi_cli_test)
+  set(SYNTH_TEST_MPIEXEC "")
+  if(SYNTH_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+    set(SYNTH_TEST_MPIEXEC "${MPIEXEC_EXECUTABLE}")
+    target_compile_definitions(mpi_cli_test PRIVATE SYNTH_HAVE_MPI=1)
+  endif()
+  target_compile_definitions(mpi_cli_test PRIVATE SYNTH_BINARY="$<TARGET_FILE:synth>"
+                                                  SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                                  SYNTH_MPIEXEC="${SYNTH_TEST_MPIEXEC}")
+  add_dependencies(mpi_cli_test synth)
+endif()

@@ -19,14 +19,15 @@ struct CommandResult {
 // Each run gets an empty cache directory of its own (XDG_CACHE_HOME), removed afterwards, so
 // that no test reads or writes the user's cache and no run warm-starts from an earlier one
 // unless the test passes --cache itself.
-inline CommandResult RunSynth(const std::string& arguments) {
+// The same, with `launcher` (e.g. "mpirun -np 2") in front of the executable.
+inline CommandResult RunSynthWith(const std::string& launcher, const std::string& arguments) {
   static int runs = 0;
   const std::filesystem::path cache = std::filesystem::temp_directory_path() /
                                       ("synth_test_cache_" + std::to_string(getpid()) + "_" +
                                        std::to_string(runs++));
   std::filesystem::remove_all(cache);
   std::filesystem::create_directories(cache);
-  const std::string command = "XDG_CACHE_HOME='" + cache.string() + "' " +
+  const std::string command = "XDG_CACHE_HOME='" + cache.string() + "' " + launcher + " " +
                               std::string(SYNTH_BINARY) + " " + arguments + " 2>&1";
   CommandResult result;
   FILE* pipe = popen(command.c_str(), "r");
@@ -40,6 +41,8 @@ inline CommandResult RunSynth(const std::string& arguments) {
   std::filesystem::remove_all(cache);
   return result;
 }
+
+inline CommandResult RunSynth(const std::string& arguments) { return RunSynthWith("", arguments); }
 
 // A fresh empty directory under the system's temporary directory, unique to this process.
 inline std::filesystem::path MakeTempDir(const std::string& prefix, const std::string& name) {

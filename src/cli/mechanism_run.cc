@@ -292,6 +292,10 @@ int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
     std::fprintf(stderr, "%s\n", why.c_str());
     return kExitBadInput;
   }
+  std::unique_ptr<Cluster> cluster;
+  if (int code = 0; !JoinClusterIfRequested(args.flags, setup.system, &cluster, &code)) {
+    return code;
+  }
   std::string dir;
   if (!PrepareOutputDirectory(args.task_path, args.out, args.force, &dir)) return kExitBadInput;
   WriteOutput(dir, "tasks.yaml", args.task_text);
@@ -305,6 +309,7 @@ int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
 
   CacheUse cache = CacheFor(args.cache, setup);
   MonodromySolver solver(setup.system, setup.symmetries, options);
+  AttachCluster(cluster, solver);
   MonodromyRunResult result;
   SystemFile stored;
   stored.system = setup.system;
@@ -366,9 +371,12 @@ int ResumeMechanism(const std::string& directory, const MonodromyFlags& flags,
       }
     }
   }
+  std::unique_ptr<Cluster> cluster;
+  if (int code = 0; !JoinClusterIfRequested(flags, setup.system, &cluster, &code)) return code;
   const std::optional<MonodromyState> state = LoadCheckpoint(directory, setup.system, flags.seed);
   if (!state) return kExitBadInput;
   MonodromySolver solver(setup.system, setup.symmetries, flags.ToOptions());
+  AttachCluster(cluster, solver);
   MonodromyRunResult result = ResumeRun(solver, flags, directory, *state);
   MechanismSetup resumed = setup;
   resumed.target = state->base_parameters;

@@ -5,10 +5,13 @@
 #include "src/io/run_files.h"
 #include "src/io/svg_plot.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <thread>
 
 namespace synth::cli {
 
@@ -26,6 +29,47 @@ void MonodromyFlags::AddTo(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--window", window, "Schnabel rolling window (loops)")->check(CLI::PositiveNumber);
   app.add_flag("--quiet", quiet, "No progress output");
+  AddMpiFlag(app, &mpi);
+}
+
+void AddMpiFlag(CLI::App& app, bool* mpi) {
+  app.add_flag("--mpi", *mpi,
+               "One process of an MPI job (mpirun -np K synth ... --mpi): rank 0 runs the "
+               "command, the other ranks track paths for it; --threads applies to each rank");
+}
+
+bool JoinClusterIfRequested(const MonodromyFlags& flags, const PolynomialSystem& system,
+                            std::unique_ptr<Cluster>* cluster, int* exit_code) {
+  if (!flags.mpi) return true;
+  std::string why;
+  *cluster = Cluster::Join(&why);
+  if (!*cluster) {
+    std::fprintf(stderr, "--mpi: %s\n", why.c_str());
+    *exit_code = kExitBadInput;
+    return false;
+  }
+  if (!(*cluster)->leader()) {
+    // Stopping is rank 0's business: on Ctrl-C (which mpirun turns into SIGTERM for every
+    // rank) it finishes the batches in flight, saves, and then releases the workers.
+    std::signal(SIGINT, SIG_IGN);
+    std::signal(SIGTERM, SIG_IGN);
+    // The same tracker options as rank 0's solver: both come from the same flags.
+    const MonodromySolver solver(system, {}, flags.ToOptions());
+    const int threads =
+        flags.threads > 0 ? flags.threads : static_cast<int>(std::thread::hardware_concurrency());
+    (*cluster)->ServeAsWorker(solver.evaluator(), solver.tracker_options(), threads);
+    *exit_code = kExitOk;
+    return false;
+  }
+  if (!flags.quiet) {
+    std::fprintf(stderr, "mpi: %d ranks (rank 0 and %d tracking ranks)\n", (*cluster)->size(),
+                 (*cluster)->size() - 1);
+  }
+  return true;
+}
+
+void AttachCluster(const std::unique_ptr<Cluster>& cluster, MonodromySolver& solver) {
+  if (cluster) solver.SetRemoteTrackers(cluster->trackers());
 }
 
 nlohmann::json MonodromyFlags::ToJson() const {
@@ -88,18 +132,22 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
 
   MonodromyCallbacks callbacks;
   callbacks.on_progress = [&reporter](const PassProgress& p) { reporter.OnPass(p); };
-  callbacks.on_checkpoint = [&](const MonodromyState& state) {
-    // Loop ends always write (that is when solutions are added); mid-pass saves are
-    // throttled to one every few seconds.
+  double last_write_seconds = 0;
+  callbacks.on_checkpoint = [&](const MonodromyStateView& state) {
+    // Loop ends always write (that is when solutions are added). Mid-pass saves are throttled
+    // to one every few seconds, and to at most about 5% of the run's time when a save is slow
+    // (a state of a hundred thousand solutions takes seconds to write).
     const bool loop_end = state.pending_loop == 0;
     const auto now = std::chrono::steady_clock::now();
-    if (!loop_end && now - last_write < std::chrono::seconds(3)) return;
-    last_write = now;
+    const double interval = std::max(3.0, 20.0 * last_write_seconds);
+    if (!loop_end && now - last_write < std::chrono::duration<double>(interval)) return;
     std::string error;
     if (!WriteCheckpoint(checkpoint_path, state, print, &error)) {
       std::fprintf(stderr, "%s: cannot write checkpoint: %s\n", checkpoint_path.c_str(),
                    error.c_str());
     }
+    last_write = std::chrono::steady_clock::now();
+    last_write_seconds = std::chrono::duration<double>(last_write - now).count();
   };
   callbacks.on_loop = [&](const LoopRecord& record, const SolutionSet& set) {
     history.push_back(record);
@@ -126,7 +174,7 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
   // Final checkpoint, whatever ended the run.
   {
     std::string error;
-    MonodromyState state = solver.State();
+    MonodromyStateView state = solver.View();
     state.elapsed_seconds = result.summary.wall_seconds;
     if (result.summary.termination != MonodromyTermination::kFailed &&
         !WriteCheckpoint(checkpoint_path, state, print, &error)) {

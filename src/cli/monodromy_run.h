@@ -4,15 +4,17 @@
 #pragma once
 
 #include "src/estimate/capture_recapture.h"
+#include "src/parallel/cluster.h"
 #include "src/solver/certify.h"
 #include "src/solver/monodromy.h"
-#include "src/solver/trace_test.h"
 #include "src/solver/system.h"
+#include "src/solver/trace_test.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +30,7 @@ struct MonodromyFlags {
   double time_limit = 0;
   int window = 3;
   bool quiet = false;
+  bool mpi = false;  // per invocation: not stored in run.json
 
   void AddTo(CLI::App& app);
   nlohmann::json ToJson() const;
@@ -110,5 +113,17 @@ std::optional<MonodromyState> LoadCheckpoint(const std::string& directory,
 MonodromyRunResult ResumeRun(MonodromySolver& solver, const MonodromyFlags& flags,
                              const std::string& directory, const MonodromyState& state);
 std::string CheckpointFingerprint(const PolynomialSystem& system, std::uint64_t seed);
+
+// With --mpi: joins the MPI job. On a worker rank (rank > 0) this tracks paths for rank 0
+// until rank 0 is done and returns false with *exit_code set: the command returns it at once
+// and writes nothing. Rank 0 (and every run without --mpi) gets true and goes on; with --mpi
+// `*cluster` is set and its trackers go to the solver (AttachCluster). A failure to join
+// prints why and returns false with kExitBadInput.
+bool JoinClusterIfRequested(const MonodromyFlags& flags, const PolynomialSystem& system,
+                            std::unique_ptr<Cluster>* cluster, int* exit_code);
+void AttachCluster(const std::unique_ptr<Cluster>& cluster, MonodromySolver& solver);
+
+// The --mpi flag (for commands whose other monodromy flags come from run.json).
+void AddMpiFlag(CLI::App& app, bool* mpi);
 
 }  // namespace synth::cli

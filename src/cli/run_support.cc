@@ -17,12 +17,14 @@ std::atomic<bool>& InterruptFlag() {
 }
 
 namespace {
-void HandleSigint(int) { InterruptFlag().store(true); }
+void HandleInterrupt(int) { InterruptFlag().store(true); }
 }  // namespace
 
 void InstallInterruptHandler() {
   InterruptFlag();  // construct before any signal can arrive
-  std::signal(SIGINT, HandleSigint);
+  std::signal(SIGINT, HandleInterrupt);
+  // SIGTERM too: batch schedulers, and mpirun on Ctrl-C, stop jobs with it.
+  std::signal(SIGTERM, HandleInterrupt);
 }
 
 void PrintErrors(const ErrorList& errors) {

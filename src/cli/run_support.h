@@ -21,7 +21,7 @@ inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitNotCertified = 3;
 inline constexpr int kExitInterrupted = 130;
 
-// The flag raised by SIGINT. Signal handlers can only reach static storage, so this one
+// The flag raised by SIGINT and SIGTERM. Signal handlers can only reach static storage, so this one
 // process-wide flag is the exception to "no global state"; it is installed by
 // InstallInterruptHandler and read by the running command.
 std::atomic<bool>& InterruptFlag();

@@ -60,6 +60,8 @@ int RunSolve(SolveArgs& args) {
                  args.system_path.c_str());
     return kExitBadInput;
   }
+  std::unique_ptr<Cluster> cluster;
+  if (int code = 0; !JoinClusterIfRequested(args.flags, system, &cluster, &code)) return code;
   VectorXc base;
   std::vector<VectorXc> starts;
   if (file->start_parameters && !file->start_solutions.empty()) {
@@ -97,6 +99,7 @@ int RunSolve(SolveArgs& args) {
   std::filesystem::remove(std::filesystem::path(dir) / kCheckpointFile);
 
   MonodromySolver solver(system, file->symmetries, options);
+  AttachCluster(cluster, solver);
   MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, base, starts, nullptr);
   return FinishSolve(dir, *file, solver, result, args.flags, args.certify);
 }
@@ -106,6 +109,7 @@ struct ResumeArgs {
   int threads = -1;
   bool quiet = false;
   double time_limit = 0;
+  bool mpi = false;
 };
 
 int RunResume(const ResumeArgs& args) {
@@ -127,6 +131,7 @@ int RunResume(const ResumeArgs& args) {
     if (args.threads >= 0) flags.threads = args.threads;
     flags.quiet = args.quiet;
     flags.time_limit = args.time_limit;
+    flags.mpi = args.mpi;
     if (run["command"] == "watt1") {
       return ResumeWatt1(
           dir, flags, CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false));
@@ -148,9 +153,13 @@ int RunResume(const ResumeArgs& args) {
     PrintErrors(file.error());
     return kExitBadInput;
   }
+  flags.mpi = args.mpi;
+  std::unique_ptr<Cluster> cluster;
+  if (int code = 0; !JoinClusterIfRequested(flags, file->system, &cluster, &code)) return code;
   const std::optional<MonodromyState> state = LoadCheckpoint(dir, file->system, flags.seed);
   if (!state) return kExitBadInput;
   MonodromySolver solver(file->system, file->symmetries, flags.ToOptions());
+  AttachCluster(cluster, solver);
   MonodromyRunResult result = ResumeRun(solver, flags, dir, *state);
   const CertifyFlags certify =
       CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false);
@@ -176,6 +185,7 @@ Command RegisterResume(CLI::App& app) {
   sub->add_option("DIR", args->directory, "Output directory of the run")->required();
   sub->add_option("--threads", args->threads, "Worker threads (default: as the run was started)");
   sub->add_flag("--quiet", args->quiet, "No progress output");
+  AddMpiFlag(*sub, &args->mpi);
   sub->add_option("--time-limit", args->time_limit,
                   "Stop once the run's total wall time (all sessions) reaches SEC; the original "
                   "limit is not carried over (0 = none)")

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <system_error>
@@ -498,21 +499,22 @@ bool CheckpointParser::Parse(MonodromyState* state, std::string* fingerprint) {
 
 }  // namespace
 
-std::string FormatCheckpoint(const MonodromyState& state, std::string_view fingerprint) {
-  const Eigen::Index dim =
-      state.representatives.empty() ? 0 : state.representatives.front().size();
-  std::size_t numbers = 2 * static_cast<std::size_t>(state.base_parameters.size()) +
-                        2 * static_cast<std::size_t>(dim) * state.representatives.size() +
-                        9 * state.loops.size();
-  for (const PendingPath& path : state.pending) {
-    numbers += 2 * static_cast<std::size_t>(path.x.size()) + 5;
-  }
-  const std::size_t lines = static_cast<std::size_t>(state.base_parameters.size()) +
-                            state.representatives.size() + state.loops.size() +
-                            state.pending.size() + 16;
-  std::string out;
-  // Shortest round-trip doubles take at most 24 characters ("-2.2250738585072014e-308").
-  out.reserve(25 * numbers + 2 * lines + 2 * fingerprint.size() + 256);
+namespace {
+
+// Appends the checkpoint text of `view` to `out`. When `flush` is set, `out` is handed to it
+// and cleared whenever it grows past `chunk` bytes, so that memory stays bounded whatever the
+// size of the state. Returns false as soon as a flush fails.
+bool EmitCheckpoint(const MonodromyStateView& view, std::string_view fingerprint, std::string& out,
+                    std::size_t chunk, const std::function<bool(std::string_view)>& flush) {
+  auto maybe_flush = [&]() {
+    if (!flush || out.size() < chunk) return true;
+    const bool ok = flush(out);
+    out.clear();
+    return ok;
+  };
+  const Eigen::Index dim = view.num_representatives == 0 ? 0 : view.representative(0).size();
+  const VectorXc empty;
+  const VectorXc& base = view.base_parameters ? *view.base_parameters : empty;
 
   out += kMagic;
   out += ' ';
@@ -520,42 +522,46 @@ std::string FormatCheckpoint(const MonodromyState& state, std::string_view finge
   out += "\nfingerprint ";
   out += EscapeFingerprint(fingerprint);
   out += '\n';
-  AppendField(out, "stale", state.stale);
-  AppendField(out, "paths_tracked", state.paths_tracked);
-  AppendField(out, "path_failures", state.path_failures);
+  AppendField(out, "stale", view.stale);
+  AppendField(out, "paths_tracked", view.paths_tracked);
+  AppendField(out, "path_failures", view.path_failures);
   out += "elapsed_seconds ";
-  AppendDouble(out, state.elapsed_seconds);
+  AppendDouble(out, view.elapsed_seconds);
   out += '\n';
-  AppendField(out, "pending_loop", state.pending_loop);
+  AppendField(out, "pending_loop", view.pending_loop);
 
-  AppendField(out, "base_parameters", state.base_parameters.size());
-  for (Eigen::Index i = 0; i < state.base_parameters.size(); ++i) {
-    AppendDouble(out, state.base_parameters[i].real());
+  AppendField(out, "base_parameters", base.size());
+  for (Eigen::Index i = 0; i < base.size(); ++i) {
+    AppendDouble(out, base[i].real());
     out += ' ';
-    AppendDouble(out, state.base_parameters[i].imag());
+    AppendDouble(out, base[i].imag());
     out += '\n';
   }
 
   out += "representatives ";
-  AppendInt(out, static_cast<std::int64_t>(state.representatives.size()));
+  AppendInt(out, view.num_representatives);
   out += ' ';
   AppendInt(out, dim);
   out += '\n';
-  for (std::size_t c = 0; c < state.representatives.size(); ++c) {
-    const VectorXc& rep = state.representatives[c];
+  for (std::int64_t c = 0; c < view.num_representatives; ++c) {
+    const VectorXc& rep = view.representative(c);
     if (rep.size() != dim) {
       std::fprintf(stderr,
-                   "synth::FormatCheckpoint: representative %zu has dimension %lld, the first "
+                   "synth::FormatCheckpoint: representative %lld has dimension %lld, the first "
                    "has %lld (all classes of one system have the same dimension)\n",
-                   c, static_cast<long long>(rep.size()), static_cast<long long>(dim));
+                   static_cast<long long>(c), static_cast<long long>(rep.size()),
+                   static_cast<long long>(dim));
       std::abort();
     }
     AppendComplexes(out, rep, /*leading_space=*/false);
     out += '\n';
+    if (!maybe_flush()) return false;
   }
 
-  AppendField(out, "loops", static_cast<std::int64_t>(state.loops.size()));
-  for (const LoopRecord& loop : state.loops) {
+  const std::size_t num_loops = view.loops ? view.loops->size() : 0;
+  AppendField(out, "loops", static_cast<std::int64_t>(num_loops));
+  for (std::size_t k = 0; k < num_loops; ++k) {
+    const LoopRecord& loop = (*view.loops)[k];
     AppendInt(out, loop.loop);
     for (const std::int64_t value : {loop.started, loop.ended, loop.recaptured,
                                      loop.new_classes, loop.failed, loop.known_after,
@@ -568,8 +574,9 @@ std::string FormatCheckpoint(const MonodromyState& state, std::string_view finge
     out += '\n';
   }
 
-  AppendField(out, "pending", static_cast<std::int64_t>(state.pending.size()));
-  for (const PendingPath& path : state.pending) {
+  AppendField(out, "pending", view.num_pending);
+  for (std::int64_t k = 0; k < view.num_pending; ++k) {
+    const PendingPathRef path = view.pending(k);
     AppendInt(out, path.start);
     out += ' ';
     out += ToString(path.status);
@@ -578,11 +585,29 @@ std::string FormatCheckpoint(const MonodromyState& state, std::string_view finge
     out += ' ';
     AppendInt(out, path.rejected_steps);
     out += ' ';
-    AppendInt(out, path.x.size());
-    AppendComplexes(out, path.x, /*leading_space=*/true);
+    AppendInt(out, path.x->size());
+    AppendComplexes(out, *path.x, /*leading_space=*/true);
     out += '\n';
+    if (!maybe_flush()) return false;
   }
   out += "end\n";
+  return true;
+}
+
+}  // namespace
+
+std::string FormatCheckpoint(const MonodromyState& state, std::string_view fingerprint) {
+  std::size_t numbers =
+      2 * static_cast<std::size_t>(state.base_parameters.size()) + 9 * state.loops.size();
+  for (const VectorXc& rep : state.representatives) numbers += 2 * rep.size();
+  for (const PendingPath& path : state.pending) numbers += 2 * path.x.size() + 5;
+  const std::size_t lines = static_cast<std::size_t>(state.base_parameters.size()) +
+                            state.representatives.size() + state.loops.size() +
+                            state.pending.size() + 16;
+  std::string out;
+  // Shortest round-trip doubles take at most 24 characters ("-2.2250738585072014e-308").
+  out.reserve(25 * numbers + 2 * lines + 2 * fingerprint.size() + 256);
+  EmitCheckpoint(ViewOf(state), fingerprint, out, 0, nullptr);
   return out;
 }
 
@@ -596,9 +621,22 @@ Expected<MonodromyState> ParseCheckpoint(std::string_view text, const std::strin
   return state;
 }
 
+bool WriteCheckpoint(const std::string& path, const MonodromyStateView& view,
+                     std::string_view fingerprint, std::string* error) {
+  constexpr std::size_t kChunk = std::size_t{1} << 20;
+  AtomicFileWriter writer;
+  std::string buffer;
+  buffer.reserve(kChunk + 4096);
+  auto append = [&writer](std::string_view bytes) { return writer.Append(bytes); };
+  const bool ok = writer.Open(path) && EmitCheckpoint(view, fingerprint, buffer, kChunk, append) &&
+                  writer.Append(buffer) && writer.Commit();
+  if (!ok && error != nullptr) *error = writer.error();
+  return ok;
+}
+
 bool WriteCheckpoint(const std::string& path, const MonodromyState& state,
                      std::string_view fingerprint, std::string* error) {
-  return WriteFileAtomically(path, FormatCheckpoint(state, fingerprint), error);
+  return WriteCheckpoint(path, ViewOf(state), fingerprint, error);
 }
 
 Expected<MonodromyState> ReadCheckpoint(const std::string& path, std::string* fingerprint) {

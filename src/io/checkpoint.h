@@ -25,8 +25,10 @@
 // bit; this is what makes a resumed run repeat the uninterrupted one. In the fingerprint,
 // backslash, LF and CR are escaped as \\, \n and \r, so any string round-trips.
 //
-// Writing appends into one reserved string and parsing scans string_views of the input, so
-// that states with millions of representatives are handled at the speed of to_chars/from_chars.
+// WriteCheckpoint streams the text to the file in chunks of about 1 MiB straight from a
+// MonodromyStateView (the live solution set), so that saving a state of millions of
+// representatives needs neither a copy of them nor the whole text in memory; parsing scans
+// string_views of the input. Both run at the speed of to_chars/from_chars.
 // All representatives must have the same dimension (a broken invariant aborts).
 #pragma once
 
@@ -52,6 +54,8 @@ Expected<MonodromyState> ParseCheckpoint(std::string_view text, const std::strin
 
 // Writes the checkpoint atomically (WriteFileAtomically: a crash leaves the old file or the new
 // one). On failure returns false and, when `error` is not null, stores the reason.
+bool WriteCheckpoint(const std::string& path, const MonodromyStateView& view,
+                     std::string_view fingerprint, std::string* error);
 bool WriteCheckpoint(const std::string& path, const MonodromyState& state,
                      std::string_view fingerprint, std::string* error);
 

@@ -343,5 +343,26 @@ TEST(Checkpoint, WritesAndReadsAFile) {
   EXPECT_FALSE(error.empty());
 }
 
+TEST(Checkpoint, StreamedFileOfALargeStateHasTheBytesOfTheFormattedText) {
+  // 3000 representatives in 70 unknowns are about 9 MB of text: the streamed writer hands it
+  // to the file in several 1 MiB chunks, and the file must equal the text built in one piece.
+  const MonodromyState state = MakeState(70, 3000);
+  const std::filesystem::path dir = std::filesystem::path(testing::TempDir()) / "synth_stream";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "big.ckpt").string();
+  std::string error;
+  ASSERT_TRUE(WriteCheckpoint(path, ViewOf(state), "fp", &error)) << error;
+  Expected<std::string> bytes = ReadTextFile(path);
+  ASSERT_TRUE(bytes.has_value());
+  const std::string text = FormatCheckpoint(state, "fp");
+  EXPECT_GT(text.size(), std::size_t{4} << 20);
+  EXPECT_TRUE(*bytes == text) << "streamed " << bytes->size() << " bytes, formatted "
+                              << text.size();
+  Expected<MonodromyState> read = ReadCheckpoint(path, nullptr);
+  ASSERT_TRUE(read.has_value()) << ToString(read.error());
+  ExpectSameState(state, *read);
+}
+
 }  // namespace
 }  // namespace synth

@@ -77,64 +77,87 @@ Expected<std::string> ReadTextFile(const std::string& path) {
   return contents;
 }
 
-bool WriteFileAtomically(const std::string& path, std::string_view contents, std::string* error) {
+AtomicFileWriter::~AtomicFileWriter() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!temp_path_.empty()) ::unlink(temp_path_.c_str());
+}
+
+bool AtomicFileWriter::Fail(const std::string& what, int error_number) {
+  if (error_.empty()) error_ = path_ + ": " + what + ": " + SystemMessage(error_number);
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!temp_path_.empty()) ::unlink(temp_path_.c_str());
+  temp_path_.clear();
+  return false;
+}
+
+bool AtomicFileWriter::Open(const std::string& path) {
   static std::atomic<unsigned> counter{0};
+  path_ = path;
+  error_.clear();
   const std::string directory = DirectoryOf(path);
   const std::string base = BaseNameOf(path);
   if (base.empty()) {
-    SetError(error, path + ": cannot write: the path names a directory");
+    error_ = path + ": cannot write: the path names a directory";
     return false;
   }
-
   // A fresh temporary name beside the target; O_EXCL so that two writers never share one.
-  std::string temp_path;
-  int raw_fd = -1;
-  for (int attempt = 0; attempt < 100 && raw_fd < 0; ++attempt) {
-    temp_path = (directory == "/" ? std::string("/") : directory + "/") + "." + base + ".tmp." +
-                std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
-    raw_fd = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-    if (raw_fd < 0 && errno != EEXIST) break;
+  for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+    temp_path_ = (directory == "/" ? std::string("/") : directory + "/") + "." + base + ".tmp." +
+                 std::to_string(::getpid()) + "." + std::to_string(counter.fetch_add(1));
+    fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd_ < 0 && errno != EEXIST) break;
   }
-  if (raw_fd < 0) {
-    SetError(error, path + ": cannot create a temporary file in " + directory + ": " +
-                        SystemMessage(errno));
-    return false;
+  if (fd_ < 0) {
+    const int error_number = errno;
+    temp_path_.clear();
+    return Fail("cannot create a temporary file in " + directory, error_number);
   }
-  FileDescriptor fd(raw_fd);
-  auto fail = [&](const std::string& what, int error_number) {
-    SetError(error, path + ": " + what + ": " + SystemMessage(error_number));
-    if (fd.get() >= 0) fd.Close();
-    ::unlink(temp_path.c_str());
-    return false;
-  };
-
   // Keep the permissions of a file being replaced.
   struct stat target_info {};
   if (::stat(path.c_str(), &target_info) == 0) {
-    if (S_ISDIR(target_info.st_mode)) return fail("cannot write", EISDIR);
-    ::fchmod(fd.get(), target_info.st_mode & 07777);
+    if (S_ISDIR(target_info.st_mode)) return Fail("cannot write", EISDIR);
+    ::fchmod(fd_, target_info.st_mode & 07777);
   }
+  return true;
+}
 
+bool AtomicFileWriter::Append(std::string_view bytes) {
+  if (fd_ < 0) return false;
   std::size_t written = 0;
-  while (written < contents.size()) {
-    const ssize_t count = ::write(fd.get(), contents.data() + written, contents.size() - written);
+  while (written < bytes.size()) {
+    const ssize_t count = ::write(fd_, bytes.data() + written, bytes.size() - written);
     if (count < 0) {
       if (errno == EINTR) continue;
-      return fail("cannot write temporary file " + temp_path, errno);
+      return Fail("cannot write temporary file " + temp_path_, errno);
     }
     written += static_cast<std::size_t>(count);
   }
-  if (::fsync(fd.get()) != 0) return fail("cannot flush temporary file " + temp_path, errno);
-  if (fd.Close() != 0) return fail("cannot close temporary file " + temp_path, errno);
-  if (::rename(temp_path.c_str(), path.c_str()) != 0) {
-    return fail("cannot rename " + temp_path + " over the target", errno);
-  }
+  return true;
+}
 
+bool AtomicFileWriter::Commit() {
+  if (fd_ < 0) return false;
+  if (::fsync(fd_) != 0) return Fail("cannot flush temporary file " + temp_path_, errno);
+  const int closed = ::close(fd_);
+  fd_ = -1;
+  if (closed != 0) return Fail("cannot close temporary file " + temp_path_, errno);
+  if (::rename(temp_path_.c_str(), path_.c_str()) != 0) {
+    return Fail("cannot rename " + temp_path_ + " over the target", errno);
+  }
+  temp_path_.clear();
   // Make the rename itself durable. Some file systems cannot sync a directory; the data is in
   // place regardless, so that is not reported as a failure.
-  FileDescriptor dir_fd(::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
+  FileDescriptor dir_fd(::open(DirectoryOf(path_).c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC));
   if (dir_fd.get() >= 0) ::fsync(dir_fd.get());
   return true;
+}
+
+bool WriteFileAtomically(const std::string& path, std::string_view contents, std::string* error) {
+  AtomicFileWriter writer;
+  const bool ok = writer.Open(path) && writer.Append(contents) && writer.Commit();
+  if (!ok) SetError(error, writer.error());
+  return ok;
 }
 
 }  // namespace synth

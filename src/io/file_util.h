@@ -22,4 +22,29 @@ Expected<std::string> ReadTextFile(const std::string& path);
 // message naming the path and the system's reason.
 bool WriteFileAtomically(const std::string& path, std::string_view contents, std::string* error);
 
+// The same, for contents produced piece by piece (a checkpoint of a million solutions is
+// streamed rather than built in memory first): Open, Append as often as needed, Commit. Until
+// Commit succeeds the target is untouched; a writer destroyed before that removes its
+// temporary file. After a failure every call returns false and error() says why.
+class AtomicFileWriter {
+ public:
+  AtomicFileWriter() = default;
+  AtomicFileWriter(const AtomicFileWriter&) = delete;
+  AtomicFileWriter& operator=(const AtomicFileWriter&) = delete;
+  ~AtomicFileWriter();
+
+  bool Open(const std::string& path);
+  bool Append(std::string_view bytes);
+  bool Commit();
+  const std::string& error() const { return error_; }
+
+ private:
+  bool Fail(const std::string& what, int error_number);
+
+  std::string path_;
+  std::string temp_path_;
+  int fd_ = -1;
+  std::string error_;
+};
+
 }  // namespace synth

@@ -151,6 +151,74 @@ MonodromyState MonodromySolver::State() const {
   return state;
 }
 
+MonodromyState MonodromyStateView::ToState() const {
+  MonodromyState state;
+  if (base_parameters) state.base_parameters = *base_parameters;
+  state.representatives.reserve(static_cast<std::size_t>(num_representatives));
+  for (std::int64_t c = 0; c < num_representatives; ++c) {
+    state.representatives.push_back(representative(c));
+  }
+  if (loops) state.loops = *loops;
+  state.stale = stale;
+  state.paths_tracked = paths_tracked;
+  state.path_failures = path_failures;
+  state.elapsed_seconds = elapsed_seconds;
+  state.pending_loop = pending_loop;
+  state.pending.reserve(static_cast<std::size_t>(num_pending));
+  for (std::int64_t i = 0; i < num_pending; ++i) {
+    const PendingPathRef path = pending(i);
+    state.pending.push_back(
+        {path.start, path.status, *path.x, path.accepted_steps, path.rejected_steps});
+  }
+  return state;
+}
+
+MonodromyStateView ViewOf(const MonodromyState& state) {
+  MonodromyStateView view;
+  view.base_parameters = &state.base_parameters;
+  view.num_representatives = static_cast<std::int64_t>(state.representatives.size());
+  view.representative = [&state](std::int64_t c) -> const VectorXc& {
+    return state.representatives[static_cast<std::size_t>(c)];
+  };
+  view.loops = &state.loops;
+  view.stale = state.stale;
+  view.paths_tracked = state.paths_tracked;
+  view.path_failures = state.path_failures;
+  view.elapsed_seconds = state.elapsed_seconds;
+  view.pending_loop = state.pending_loop;
+  view.num_pending = static_cast<std::int64_t>(state.pending.size());
+  view.pending = [&state](std::int64_t i) {
+    const PendingPath& path = state.pending[static_cast<std::size_t>(i)];
+    return PendingPathRef{path.start, path.status, &path.x, path.accepted_steps,
+                          path.rejected_steps};
+  };
+  return view;
+}
+
+MonodromyStateView MonodromySolver::View() const {
+  MonodromyStateView view;
+  view.base_parameters = &base_;
+  if (solutions_) {
+    view.num_representatives = solutions_->num_classes();
+    view.representative = [this](std::int64_t c) -> const VectorXc& {
+      return solutions_->representative(static_cast<int>(c));
+    };
+  }
+  view.loops = &loops_;
+  view.stale = stale_;
+  view.paths_tracked = paths_tracked_;
+  view.path_failures = path_failures_;
+  view.elapsed_seconds = elapsed_before_;
+  view.pending_loop = pending_loop_;
+  view.num_pending = static_cast<std::int64_t>(pending_.size());
+  view.pending = [this](std::int64_t i) {
+    const PendingPath& path = pending_[static_cast<std::size_t>(i)];
+    return PendingPathRef{path.start, path.status, &path.x, path.accepted_steps,
+                          path.rejected_steps};
+  };
+  return view;
+}
+
 MonodromySummary MonodromySolver::Solve(const VectorXc& base_parameters,
                                         const std::vector<VectorXc>& starts,
                                         const MonodromyCallbacks& callbacks,
@@ -232,11 +300,12 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     summary.wall_seconds = elapsed();
     return summary;
   };
+  // Between passes: the solver's own state (pending_ holds an aborted pass's paths).
   auto checkpoint = [&]() {
     if (callbacks.on_checkpoint) {
-      MonodromyState state = State();
-      state.elapsed_seconds = elapsed();
-      callbacks.on_checkpoint(state);
+      MonodromyStateView view = View();
+      view.elapsed_seconds = elapsed();
+      callbacks.on_checkpoint(view);
     }
   };
 
@@ -260,10 +329,10 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     const int loop_index = static_cast<int>(loops_.size()) + 1;
     const auto loop_t0 = Clock::now();
     const Loop loop = MakeLoop(loop_index);
+    // The starts are the representatives of the classes known now, read in place: the set
+    // does not change until the pass is over (a copy would double the memory of a large run).
     const int num_starts = solutions_->num_classes();
-    std::vector<VectorXc> starts;
-    starts.reserve(static_cast<std::size_t>(num_starts));
-    for (int c = 0; c < num_starts; ++c) starts.push_back(solutions_->representative(c));
+    auto start = [this](int i) -> const VectorXc& { return solutions_->representative(i); };
 
     std::vector<PathResult> results(static_cast<std::size_t>(num_starts));
     std::unique_ptr<std::atomic<char>[]> done(
@@ -296,7 +365,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         if (i >= num_starts) break;
         if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
         PathResult& r = results[static_cast<std::size_t>(i)];
-        TrackLoop(tracker, starts[static_cast<std::size_t>(i)], base_, loop.p1, loop.p2, r);
+        TrackLoop(tracker, start(i), base_, loop.p1, loop.p2, r);
         if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
         done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
         completed.fetch_add(1);
@@ -304,6 +373,32 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     };
     std::vector<std::thread> pool;
     for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
+    if (remote_ != nullptr) {
+      // The remote trackers claim paths from the same counter as the local threads.
+      LoopPass pass;
+      pass.loop = loop_index;
+      pass.base = &base_;
+      pass.p1 = &loop.p1;
+      pass.p2 = &loop.p2;
+      pass.start = start;
+      pass.claim = [&](int max, int* indices) {
+        int count = 0;
+        while (count < max && !stop_workers.load(std::memory_order_relaxed)) {
+          const int i = next.fetch_add(1);
+          if (i >= num_starts) break;
+          if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
+          indices[count++] = i;
+        }
+        return count;
+      };
+      pass.finish = [&](int i, PathResult&& r) {
+        if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
+        results[static_cast<std::size_t>(i)] = std::move(r);
+        done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
+        completed.fetch_add(1);
+      };
+      pool.emplace_back([this, pass = std::move(pass)]() { remote_->TrackPass(pass); });
+    }
     auto last_callback = Clock::now();
     bool aborted = false;
     while (completed.load() < num_starts) {
@@ -325,17 +420,24 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
           callbacks.on_progress(progress);
         }
         if (callbacks.on_checkpoint && !aborted) {
-          // Completed paths of this pass are saved so that a resumed run repeats none of them.
-          pending_loop_ = loop_index;
-          pending_.clear();
+          // Completed paths of this pass are saved so that a resumed run repeats none of them;
+          // they are read in place from `results` (only their indices are collected).
+          std::vector<int> finished;
           for (int i = 0; i < num_starts; ++i) {
-            if (!done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
-            const PathResult& r = results[static_cast<std::size_t>(i)];
-            pending_.push_back({i, r.status, r.x, r.accepted_steps, r.rejected_steps});
+            if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) {
+              finished.push_back(i);
+            }
           }
-          checkpoint();
-          pending_loop_ = 0;
-          pending_.clear();
+          MonodromyStateView view = View();
+          view.elapsed_seconds = elapsed();
+          view.pending_loop = loop_index;
+          view.num_pending = static_cast<std::int64_t>(finished.size());
+          view.pending = [&](std::int64_t k) {
+            const int i = finished[static_cast<std::size_t>(k)];
+            const PathResult& r = results[static_cast<std::size_t>(i)];
+            return PendingPathRef{i, r.status, &r.x, r.accepted_steps, r.rejected_steps};
+          };
+          callbacks.on_checkpoint(view);
         }
       }
       if (aborted) break;
@@ -346,8 +448,8 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       pending_.clear();
       for (int i = 0; i < num_starts; ++i) {
         if (!done[static_cast<std::size_t>(i)].load()) continue;
-        const PathResult& r = results[static_cast<std::size_t>(i)];
-        pending_.push_back({i, r.status, r.x, r.accepted_steps, r.rejected_steps});
+        PathResult& r = results[static_cast<std::size_t>(i)];
+        pending_.push_back({i, r.status, std::move(r.x), r.accepted_steps, r.rejected_steps});
       }
       checkpoint();
       return finish(interrupted() ? MonodromyTermination::kInterrupted
@@ -384,7 +486,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       if (round == 0) {
         record.jumps = static_cast<std::int64_t>(colliding.size());
         for (int i : colliding) {
-          TrackLoop(strict_tracker, starts[static_cast<std::size_t>(i)], base_, loop.p1, loop.p2,
+          TrackLoop(strict_tracker, start(i), base_, loop.p1, loop.p2,
                     results[static_cast<std::size_t>(i)]);
           ++extra_paths;
           end_class[static_cast<std::size_t>(i)] = classify(i);

@@ -104,6 +104,39 @@ struct MonodromyState {
   std::vector<PendingPath> pending;
 };
 
+// A pass's finished path as a checkpoint sees it, pointing into the pass's results.
+struct PendingPathRef {
+  int start = 0;
+  PathStatus status = PathStatus::kNotRun;
+  const VectorXc* x = nullptr;
+  int accepted_steps = 0;
+  int rejected_steps = 0;
+};
+
+// A MonodromyState read in place: the representatives come from the solution set and a pass's
+// finished paths from its result array, so that saving the state of a run with a million
+// solutions copies none of them (a checkpoint writer streams them to the file one by one).
+// Valid while the solver (or the state it views) is alive and not changing.
+struct MonodromyStateView {
+  const VectorXc* base_parameters = nullptr;
+  std::int64_t num_representatives = 0;
+  std::function<const VectorXc&(std::int64_t)> representative;
+  const std::vector<LoopRecord>* loops = nullptr;
+  int stale = 0;
+  std::int64_t paths_tracked = 0;
+  std::int64_t path_failures = 0;
+  double elapsed_seconds = 0;
+  int pending_loop = 0;
+  std::int64_t num_pending = 0;
+  std::function<PendingPathRef(std::int64_t)> pending;
+
+  // An owned copy (for tests and small states).
+  MonodromyState ToState() const;
+};
+
+// The view of an owned state.
+MonodromyStateView ViewOf(const MonodromyState& state);
+
 struct MonodromySummary {
   MonodromyTermination termination = MonodromyTermination::kNotRun;
   std::string message;
@@ -133,8 +166,34 @@ struct MonodromyCallbacks {
   std::function<bool(const LoopRecord&, const SolutionSet&)> on_loop;
   // Periodically during a pass (from the calling thread).
   std::function<void(const PassProgress&)> on_progress;
-  // Periodically and at every loop end: the state to checkpoint.
-  std::function<void(const MonodromyState&)> on_checkpoint;
+  // Periodically and at every loop end: the state to checkpoint (pending_loop = 0 at loop
+  // ends). The view is only valid during the call.
+  std::function<void(const MonodromyStateView&)> on_checkpoint;
+};
+
+// One pass of a loop, as the solver hands it to trackers outside this process.
+struct LoopPass {
+  int loop = 0;
+  const VectorXc* base = nullptr;
+  const VectorXc* p1 = nullptr;
+  const VectorXc* p2 = nullptr;
+  std::function<const VectorXc&(int)> start;
+  // Claims up to `max` paths nobody has taken yet and writes their indices; 0 when the pass is
+  // finished or being stopped. Thread-safe.
+  std::function<int(int max, int* indices)> claim;
+  // Stores the result of a claimed path (each index once). Thread-safe.
+  std::function<void(int index, PathResult&& result)> finish;
+};
+
+// Trackers in other processes (e.g. MPI ranks). During each pass the solver calls TrackPass on
+// a thread of its own, beside its local tracking threads; it must track what it claims with
+// the solver's tracker options and return once claim gives nothing and every claimed path is
+// finished. Results must not depend on where a path was tracked (same binary, same
+// arithmetic), which keeps a run's outcome a function of its seed.
+class RemoteTrackers {
+ public:
+  virtual ~RemoteTrackers() = default;
+  virtual void TrackPass(const LoopPass& pass) = 0;
 };
 
 class MonodromySolver {
@@ -156,6 +215,12 @@ class MonodromySolver {
   const Evaluator& evaluator() const { return evaluator_; }
   const PolynomialSystem& system() const { return system_; }
   MonodromyState State() const;
+  // The state between passes, in place (see MonodromyStateView).
+  MonodromyStateView View() const;
+  // What every path of a pass is tracked with (remote trackers must use the same).
+  const TrackerOptions& tracker_options() const { return options_.tracker; }
+  // Paths are also handed to `remote` (not owned; null = local threads only).
+  void SetRemoteTrackers(RemoteTrackers* remote) { remote_ = remote; }
 
  private:
   struct Loop {
@@ -177,6 +242,7 @@ class MonodromySolver {
   double elapsed_before_ = 0;
   int pending_loop_ = 0;
   std::vector<PendingPath> pending_;
+  RemoteTrackers* remote_ = nullptr;
 };
 
 // Tracks x around the loop p* → p1 → p2 → p* with `tracker`; the result's x is the endpoint.

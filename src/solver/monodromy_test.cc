@@ -131,7 +131,7 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   MonodromySolver first(system, {}, options);
   MonodromyState saved;
   MonodromyCallbacks callbacks;
-  callbacks.on_checkpoint = [&saved](const MonodromyState& s) { saved = s; };
+  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
   callbacks.on_loop = [](const LoopRecord& record, const SolutionSet&) { return record.loop < 3; };
   first.Solve(pair.p, {pair.x}, callbacks);
   ASSERT_EQ(saved.loops.size(), 3u);
