@@ -2,7 +2,7 @@
 -- (FORMULATIONS.md §1.2, Wampler, Morgan & Sommese 1992): unknowns x, xb, a, ab, y, yb, b, bb,
 -- g_j = θ_j − 1, h_j = θ̄_j − 1 (j = 1..8); parameters d_j = δ_j and e_j = δ̄_j.
 -- The seed pair is the explicit one of FORMULATIONS.md §1.5. Prints one line
---   macaulay2: solutions N, paths P, cpu seconds S, seed residual R
+--   solutions N, paths P, cpu seconds S, seed residual R
 -- Run by bench/peer/alt.sh; the seed comes from the environment (SYNTH_PEER_SEED, default 1).
 needsPackage "MonodromySolver"
 seed = value(if getenv "SYNTH_PEER_SEED" == "" then "1" else getenv "SYNTH_PEER_SEED")
@@ -42,6 +42,6 @@ cpu0 = cpuTime()
 targetCount = if getenv "SYNTH_PEER_TARGET" == "" then null else value getenv "SYNTH_PEER_TARGET"
 (V, npaths) = monodromySolve(PS, p0, {x0}, TargetSolutionCount => targetCount)
 cpu = cpuTime() - cpu0
-<< "macaulay2: solutions " << length V.PartialSols << ", paths " << npaths
+<< "solutions " << length V.PartialSols << ", paths " << npaths
    << ", cpu seconds " << cpu << ", seed residual " << seedResidual << endl
 exit 0

@@ -115,15 +115,25 @@ TEST(Monodromy, WorksModuloASymmetry) {
   for (const LoopRecord& loop : run.summary.loops) EXPECT_LE(loop.started, 8);
 }
 
+StartPair AffineStartPairOf(const PolynomialSystem& system, std::uint64_t seed) {
+  const Evaluator evaluator(system);
+  RandomStream rng(seed, 99);
+  StartPair pair;
+  EXPECT_TRUE(MakeAffineStartPair(system, evaluator, rng, &pair, nullptr));
+  return pair;
+}
+
+MonodromyOptions OptionsWith(std::uint64_t seed, int threads) {
+  MonodromyOptions options;
+  options.seed = seed;
+  options.threads = threads;
+  return options;
+}
+
 TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   const PolynomialSystem system = DenseQuadraticFamily(6);
-  const Evaluator evaluator(system);
-  RandomStream rng(7, 99);
-  StartPair pair;
-  ASSERT_TRUE(MakeAffineStartPair(system, evaluator, rng, &pair, nullptr));
-  MonodromyOptions options;
-  options.seed = 7;
-  options.threads = 2;
+  const StartPair pair = AffineStartPairOf(system, 7);
+  const MonodromyOptions options = OptionsWith(7, 2);
   MonodromySolver full(system, {}, options);
   const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
 
@@ -143,6 +153,56 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
     EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured);
   }
   EXPECT_EQ(resumed.points, 64);
+}
+
+// Remote trackers stand-in: tracks what it claims on its own thread, in batches, as an MPI
+// leader does with its workers, and counts the paths it took.
+class InProcessRemote : public RemoteTrackers {
+ public:
+  InProcessRemote(const Evaluator& evaluator, const TrackerOptions& options)
+      : tracker_(evaluator, options) {}
+  void TrackPass(const LoopPass& pass) override {
+    int indices[4];
+    for (int count = pass.claim(4, indices); count > 0; count = pass.claim(4, indices)) {
+      for (int k = 0; k < count; ++k) {
+        PathResult result;
+        TrackLoop(tracker_, pass.start(indices[k]), *pass.base, *pass.p1, *pass.p2, result);
+        pass.finish(indices[k], std::move(result));
+        ++paths_;
+      }
+    }
+  }
+  long paths() const { return paths_; }
+
+ private:
+  Tracker tracker_;
+  long paths_ = 0;
+};
+
+TEST(Monodromy, RemoteTrackersShareThePassesAndTheResultIsTheSame) {
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const StartPair pair = AffineStartPairOf(system, 5);
+  const MonodromyOptions options = OptionsWith(5, 1);
+  MonodromySolver local(system, {}, options);
+  const MonodromySummary local_summary = local.Solve(pair.p, {pair.x}, {});
+  MonodromySolver shared(system, {}, options);
+  InProcessRemote remote(shared.evaluator(), shared.tracker_options());
+  shared.SetRemoteTrackers(&remote);
+  const MonodromySummary shared_summary = shared.Solve(pair.p, {pair.x}, {});
+
+  EXPECT_EQ(shared_summary.points, 64);
+  EXPECT_GT(remote.paths(), 0) << "the remote trackers took part";
+  EXPECT_LT(remote.paths(), shared_summary.paths_tracked) << "and so did the local thread";
+  ASSERT_EQ(shared_summary.loops.size(), local_summary.loops.size());
+  for (std::size_t k = 0; k < local_summary.loops.size(); ++k) {
+    EXPECT_EQ(shared_summary.loops[k].ended, local_summary.loops[k].ended);
+    EXPECT_EQ(shared_summary.loops[k].recaptured, local_summary.loops[k].recaptured);
+    EXPECT_EQ(shared_summary.loops[k].known_after, local_summary.loops[k].known_after);
+  }
+  ASSERT_EQ(shared.solutions().num_points(), local.solutions().num_points());
+  for (int i = 0; i < local.solutions().num_points(); ++i) {
+    EXPECT_EQ(shared.solutions().point(i), local.solutions().point(i)) << "point " << i;
+  }
 }
 
 TEST(SolutionSet, MergesTwoComputationsOfAnIllConditionedPointWithinTheirAccuracy) {
