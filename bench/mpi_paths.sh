@@ -26,12 +26,12 @@ report() {  # report NAME DIR
     'BEGIN { printf "%-22s %6d solutions, %7d paths, %7.1f s, %6.1f paths/s\n", n, s, p, w, p / w }'
 }
 
-"$synth" $common --threads 1 --out "$work/t1" > /dev/null
+"$synth" $common --threads 1 --out "$work/t1" > "$work/t1.log" 2>&1
 report "1 thread" "$work/t1"
-"$synth" $common --threads 2 --out "$work/t2" > /dev/null
+"$synth" $common --threads 2 --out "$work/t2" > "$work/t2.log" 2>&1
 report "2 threads" "$work/t2"
 "$mpirun" -np 2 --oversubscribe $as_root "$synth" $common --threads 1 --mpi --out "$work/mpi" \
-  > /dev/null
+  > "$work/mpi.log" 2>&1
 report "2 MPI ranks x 1 thread" "$work/mpi"
 for run in t2 mpi; do
   cmp -s "$work/t1/solutions.csv" "$work/$run/solutions.csv" ||
