@@ -29,8 +29,10 @@
 //
 // Variants and counts (Plecnik, McCarthy & Wampler 2014; Hauenstein & Sherman 2020):
 //   6 poses, A and B given: 50 unknowns, 5754 solutions, no known symmetry.
-//   7 poses, A given:       60 unknowns, 198,614 = 2 × 99,307 (orbits of the cognate Ω).
-//   7 poses, B given:       60 unknowns, count not known (Ω does not act).
+//   7 poses, A given:       60 unknowns, orbits of the cognate Ω; about 2 × 17,400 by this
+//                           project's estimates (docs/watt1-runs.md), no known count.
+//   7 poses, B given:       60 unknowns, 198,614 (Ω does not act); the count the literature
+//                           gives for "pivot A fixed" matches this variant.
 //   8 poses:                70 unknowns, about 1.68 million = 2 × ≈840,300 (orbits of Ω).
 //
 // The cognate Ω (FORMULATIONS.md §2.2; Sherman, Hauenstein & Wampler 2021), with
