@@ -111,6 +111,24 @@ void SetFailure(RefineSummary& summary, std::string message) {
   summary.message = std::move(message);
 }
 
+// What every refinement checks first: valid options and at least `needed` tasks (`what`
+// names them, e.g. "task points"). On failure the summary says why.
+template <typename Options>
+bool CheckInputs(const Options& options, int tasks, int needed, const std::string& what,
+                 RefineSummary& summary) {
+  std::string why;
+  if (!options.Validate(&why)) {
+    SetFailure(summary, "options: " + why);
+    return false;
+  }
+  if (tasks < needed) {
+    SetFailure(summary, "needs at least " + std::to_string(needed) + " " + what + ", got " +
+                            std::to_string(tasks));
+    return false;
+  }
+  return true;
+}
+
 double MaxAbsResidual(ceres::Problem& problem) {
   double cost = 0;
   std::vector<double> residuals;
@@ -320,16 +338,8 @@ FourBarRefineResult RefineFourBar(const MadeUpFourBar& initial,
   FourBarRefineResult result;
   result.linkage = initial;
   RefineSummary& summary = result.summary;
-  std::string why;
-  if (!options.Validate(&why)) {
-    SetFailure(summary, "options: " + why);
-    return result;
-  }
   const int n = static_cast<int>(points.size());
-  if (n < 2) {
-    SetFailure(summary, "needs at least 2 task points, got " + std::to_string(n));
-    return result;
-  }
+  if (!CheckInputs(options, n, 2, "task points", summary)) return result;
   if (!initial_rotations.empty() && static_cast<int>(initial_rotations.size()) != n - 1) {
     SetFailure(summary, "needs " + std::to_string(n - 1) + " initial rotations, got " +
                             std::to_string(initial_rotations.size()));
@@ -384,18 +394,8 @@ FourBarFitResult FitFourBar(const MadeUpFourBar& initial,
   FourBarFitResult result;
   result.linkage = initial;
   RefineSummary& summary = result.summary;
-  std::string why;
-  if (!options.Validate(&why)) {
-    SetFailure(summary, "options: " + why);
-    return result;
-  }
   const int n = static_cast<int>(points.size());
-  const int needed = 9 - 2 * fixed.count();
-  if (n < needed) {
-    SetFailure(summary, "needs at least " + std::to_string(needed) + " task points, got " +
-                            std::to_string(n));
-    return result;
-  }
+  if (!CheckInputs(options, n, 9 - 2 * fixed.count(), "task points", summary)) return result;
   const std::array<Eigen::Vector2d, 5> joints = {initial.A, initial.B, initial.C0, initial.D0,
                                                  initial.P0};
   if (!AllFinite(points) || !AllFinite(joints)) {
@@ -499,16 +499,8 @@ Watt1RefineResult RefineWatt1(const Watt1JointPositions& joints, const std::vect
   result.joints = joints;
   result.rotations = initial_rotations;
   RefineSummary& summary = result.summary;
-  std::string why;
-  if (!options.Validate(&why)) {
-    SetFailure(summary, "options: " + why);
-    return result;
-  }
   const int n = static_cast<int>(poses.size());
-  if (n < 2) {
-    SetFailure(summary, "needs at least 2 task poses, got " + std::to_string(n));
-    return result;
-  }
+  if (!CheckInputs(options, n, 2, "task poses", summary)) return result;
   if (static_cast<int>(initial_rotations.size()) != n) {
     SetFailure(summary, "needs one initial rotation entry per pose (" + std::to_string(n) +
                             "), got " + std::to_string(initial_rotations.size()));
