@@ -2,6 +2,7 @@
 
 #include "src/io/csv.h"
 #include "src/io/file_util.h"
+#include "src/io/line_cursor.h"
 
 #include <charconv>
 #include <cmath>
@@ -91,7 +92,7 @@ std::string Quoted(std::string_view field) {
 // the calling method return false.
 class CheckpointParser {
  public:
-  CheckpointParser(std::string_view text, const std::string& path) : text_(text), path_(path) {}
+  CheckpointParser(std::string_view text, const std::string& path) : cursor_(text), path_(path) {}
 
   bool Parse(MonodromyState* state, std::string* fingerprint);
   Error TakeError() { return std::move(error_); }
@@ -101,12 +102,10 @@ class CheckpointParser {
   bool NextLine(std::string_view expected);
   // The next field of the current line (consumed); empty at the end of the line.
   std::string_view NextField();
-  int Column(std::string_view field) const {
-    return static_cast<int>(field.data() - line_.data()) + 1;
-  }
-  int EndColumn() const { return static_cast<int>(line_.size()) + 1; }
+  int Column(std::string_view field) const { return cursor_.Column(field); }
+  int EndColumn() const { return cursor_.EndColumn(); }
   // Bytes left after the current line, a bound on how much the rest of the file can hold.
-  std::size_t Remaining() const { return text_.size() - pos_; }
+  std::size_t Remaining() const { return cursor_.text.size() - cursor_.pos; }
 
   bool Fail(int column, std::string message);
   bool ExpectKeyword(std::string_view keyword);
@@ -130,12 +129,8 @@ class CheckpointParser {
   bool ParsePending(MonodromyState* state);
   bool ParseEnd();
 
-  std::string_view text_;
+  LineCursor cursor_;
   const std::string& path_;
-  std::size_t pos_ = 0;     // start of the next line
-  std::string_view line_;   // current line without its line end
-  std::string_view rest_;   // unread part of line_
-  int line_number_ = 0;     // 1-based number of line_
   std::string_view section_;
   std::int64_t index_ = -1;  // item within section_, -1 for the section's own line
   Error error_;
@@ -143,7 +138,7 @@ class CheckpointParser {
 
 bool CheckpointParser::Fail(int column, std::string message) {
   error_.file = path_;
-  error_.line = line_number_;
+  error_.line = cursor_.line_number;
   error_.column = column;
   error_.key = std::string(section_);
   if (index_ >= 0) error_.key += "[" + std::to_string(index_) + "]";
@@ -152,31 +147,12 @@ bool CheckpointParser::Fail(int column, std::string message) {
 }
 
 bool CheckpointParser::NextLine(std::string_view expected) {
-  if (pos_ >= text_.size()) {
-    ++line_number_;
-    line_ = rest_ = std::string_view();
-    return Fail(0, "unexpected end of file (truncated checkpoint?): expected " +
-                       std::string(expected));
-  }
-  const std::size_t end = text_.find('\n', pos_);
-  const std::size_t line_end = end == std::string_view::npos ? text_.size() : end;
-  line_ = text_.substr(pos_, line_end - pos_);
-  if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-  rest_ = line_;
-  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
-  ++line_number_;
-  return true;
+  if (cursor_.Next()) return true;
+  return Fail(0,
+              "unexpected end of file (truncated checkpoint?): expected " + std::string(expected));
 }
 
-std::string_view CheckpointParser::NextField() {
-  std::size_t i = 0;
-  while (i < rest_.size() && (rest_[i] == ' ' || rest_[i] == '\t')) ++i;
-  std::size_t j = i;
-  while (j < rest_.size() && rest_[j] != ' ' && rest_[j] != '\t') ++j;
-  const std::string_view field = rest_.substr(i, j - i);
-  rest_.remove_prefix(j);
-  return field;
-}
+std::string_view CheckpointParser::NextField() { return cursor_.NextField(" \t"); }
 
 bool CheckpointParser::ExpectKeyword(std::string_view keyword) {
   const std::string_view field = NextField();
@@ -238,7 +214,7 @@ bool CheckpointParser::ReadComplexes(std::int64_t dim, std::string_view what, Ve
   };
   // 2·dim fields need at least 4·dim - 1 bytes; a shorter line (a corrupted dimension or a
   // truncated line) is reported before anything is allocated for it.
-  if (static_cast<std::int64_t>(rest_.size()) + 1 < 4 * dim) {
+  if (static_cast<std::int64_t>(cursor_.rest.size()) + 1 < 4 * dim) {
     std::int64_t found = 0;
     while (!NextField().empty()) ++found;
     return too_few(found);
@@ -274,12 +250,12 @@ bool CheckpointParser::ExpectEndOfLine() {
 bool CheckpointParser::ReadCount(std::string_view items, std::int64_t bytes_per_item,
                                  std::int64_t* count) {
   const std::string what = "the number of " + std::string(items);
-  const std::string_view before = rest_;
+  const std::string_view before = cursor_.rest;
   if (!ReadInt(what, 0, kInt64Max, count)) return false;
   const std::int64_t bound =
       static_cast<std::int64_t>(Remaining() / static_cast<std::size_t>(bytes_per_item)) + 1;
   if (*count > bound) {
-    rest_ = before;
+    cursor_.rest = before;
     const std::string_view field = NextField();
     return Fail(Column(field), what + " = " + std::to_string(*count) +
                                    " is more than the rest of the file can hold (truncated or "
@@ -317,11 +293,12 @@ bool CheckpointParser::ParseHeader(std::string* fingerprint) {
   section_ = "fingerprint";
   if (!NextLine("'fingerprint <text>'")) return false;
   constexpr std::string_view kKey = "fingerprint";
-  if (!line_.starts_with(kKey) || (line_.size() > kKey.size() && line_[kKey.size()] != ' ')) {
-    return Fail(1, "expected 'fingerprint <text>', found " + Quoted(line_));
+  if (!cursor_.line.starts_with(kKey) ||
+      (cursor_.line.size() > kKey.size() && cursor_.line[kKey.size()] != ' ')) {
+    return Fail(1, "expected 'fingerprint <text>', found " + Quoted(cursor_.line));
   }
   const std::string_view escaped =
-      line_.size() > kKey.size() ? line_.substr(kKey.size() + 1) : std::string_view();
+      cursor_.line.size() > kKey.size() ? cursor_.line.substr(kKey.size() + 1) : std::string_view();
   std::string value;
   value.reserve(escaped.size());
   for (std::size_t i = 0; i < escaped.size(); ++i) {
@@ -485,7 +462,7 @@ bool CheckpointParser::ParseEnd() {
   section_ = "end";
   index_ = -1;
   if (!NextLine("'end'") || !ExpectKeyword("end") || !ExpectEndOfLine()) return false;
-  while (pos_ < text_.size()) {
+  while (cursor_.pos < cursor_.text.size()) {
     NextLine("");
     if (!NextField().empty()) return Fail(1, "unexpected text after 'end'");
   }

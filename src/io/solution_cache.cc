@@ -2,6 +2,7 @@
 
 #include "src/io/csv.h"
 #include "src/io/file_util.h"
+#include "src/io/line_cursor.h"
 #include "src/io/system_file.h"
 
 #include <charconv>
@@ -50,21 +51,19 @@ std::string Quoted(std::string_view field) {
 // Reads the cache text line by line; the first problem found is kept as the error.
 class CacheParser {
  public:
-  CacheParser(std::string_view text, const std::string& path) : text_(text), path_(path) {}
+  CacheParser(std::string_view text, const std::string& path) : cursor_(text), path_(path) {}
 
   bool Parse(SolutionCacheEntry* entry);
   Error TakeError() { return std::move(error_); }
 
  private:
   bool Fail(int column, std::string message) {
-    error_ = {path_, line_number_, column, section_, std::move(message)};
+    error_ = {path_, cursor_.line_number, column, section_, std::move(message)};
     return false;
   }
   bool NextLine(std::string_view expected);
   std::string_view NextField();
-  int Column(std::string_view field) const {
-    return static_cast<int>(field.data() - line_.data()) + 1;
-  }
+  int Column(std::string_view field) const { return cursor_.Column(field); }
   bool ExpectKeyword(std::string_view keyword);
   bool ReadWord(std::string_view what, std::string* out);
   bool ReadInt(std::string_view what, std::int64_t max, std::int64_t* out);
@@ -73,44 +72,20 @@ class CacheParser {
   // A "keyword WORD" line.
   bool WordLine(std::string_view keyword, std::string* out);
 
-  std::string_view text_;
+  LineCursor cursor_;
   const std::string& path_;
-  std::size_t pos_ = 0;
-  std::size_t line_start_ = 0;
-  std::string_view line_;
-  std::string_view rest_;
-  int line_number_ = 0;
   std::string section_;
   Error error_;
 };
 
 bool CacheParser::NextLine(std::string_view expected) {
-  if (pos_ >= text_.size()) {
-    ++line_number_;
-    line_ = rest_ = {};
-    return Fail(
-        0, "unexpected end of file (truncated cache file?): expected " + std::string(expected));
-  }
-  line_start_ = pos_;
-  const std::size_t end = text_.find('\n', pos_);
-  const std::size_t line_end = end == std::string_view::npos ? text_.size() : end;
-  line_ = text_.substr(pos_, line_end - pos_);
-  if (!line_.empty() && line_.back() == '\r') line_.remove_suffix(1);
-  rest_ = line_;
-  pos_ = end == std::string_view::npos ? text_.size() : end + 1;
-  ++line_number_;
-  return true;
+  if (cursor_.Next()) return true;
+  return Fail(0,
+              "unexpected end of file (truncated cache file?): expected " + std::string(expected));
 }
 
-std::string_view CacheParser::NextField() {
-  std::size_t i = 0;
-  while (i < rest_.size() && rest_[i] == ' ') ++i;
-  std::size_t j = i;
-  while (j < rest_.size() && rest_[j] != ' ') ++j;
-  const std::string_view field = rest_.substr(i, j - i);
-  rest_.remove_prefix(j);
-  return field;
-}
+// Fields are separated by spaces only (the cache writer never writes tabs).
+std::string_view CacheParser::NextField() { return cursor_.NextField(" "); }
 
 bool CacheParser::ExpectKeyword(std::string_view keyword) {
   const std::string_view field = NextField();
@@ -123,7 +98,7 @@ bool CacheParser::ExpectKeyword(std::string_view keyword) {
 bool CacheParser::ReadWord(std::string_view what, std::string* out) {
   const std::string_view field = NextField();
   if (field.empty()) {
-    return Fail(static_cast<int>(line_.size()) + 1,
+    return Fail(cursor_.EndColumn(),
                 "expected " + std::string(what) + ", found the end of the line");
   }
   *out = std::string(field);
@@ -137,7 +112,7 @@ bool CacheParser::ReadInt(std::string_view what, std::int64_t max, std::int64_t*
       std::from_chars(field.data(), field.data() + field.size(), value);
   if (field.empty() || result.ec != std::errc() || result.ptr != field.data() + field.size() ||
       value < 0) {
-    return Fail(field.empty() ? static_cast<int>(line_.size()) + 1 : Column(field),
+    return Fail(field.empty() ? cursor_.EndColumn() : Column(field),
                 "expected " + std::string(what) + " (a non-negative integer), found " +
                     (field.empty() ? std::string("the end of the line") : Quoted(field)));
   }
@@ -152,10 +127,10 @@ bool CacheParser::ReadInt(std::string_view what, std::int64_t max, std::int64_t*
 
 bool CacheParser::ReadComplexes(std::int64_t count, std::string_view what, VectorXc* out) {
   // 2·count fields need at least 4·count − 1 bytes: a corrupted count allocates nothing.
-  if (static_cast<std::int64_t>(rest_.size()) + 1 < 4 * count) {
-    return Fail(static_cast<int>(line_.size()) + 1, "expected " + std::to_string(2 * count) +
-                                                        " numbers (" + std::string(what) +
-                                                        " as re im pairs); the line is too short");
+  if (static_cast<std::int64_t>(cursor_.rest.size()) + 1 < 4 * count) {
+    return Fail(cursor_.EndColumn(), "expected " + std::to_string(2 * count) + " numbers (" +
+                                         std::string(what) +
+                                         " as re im pairs); the line is too short");
   }
   out->resize(static_cast<Eigen::Index>(count));
   for (std::int64_t k = 0; k < count; ++k) {
@@ -164,7 +139,7 @@ bool CacheParser::ReadComplexes(std::int64_t count, std::string_view what, Vecto
       const std::string_view field = NextField();
       const std::optional<double> value = field.empty() ? std::nullopt : ParseNumber(field);
       if (!value) {
-        return Fail(field.empty() ? static_cast<int>(line_.size()) + 1 : Column(field),
+        return Fail(field.empty() ? cursor_.EndColumn() : Column(field),
                     "expected " + std::to_string(2 * count) + " numbers (" + std::string(what) +
                         " as re im pairs), found " +
                         (field.empty() ? std::string("the end of the line") : Quoted(field)));
@@ -208,7 +183,7 @@ bool CacheParser::Parse(SolutionCacheEntry* entry) {
   if (!WordLine("command", &entry->command) || !WordLine("identity", &entry->identity)) {
     return false;
   }
-  const std::int64_t bytes = static_cast<std::int64_t>(text_.size());
+  const std::int64_t bytes = static_cast<std::int64_t>(cursor_.text.size());
 
   section_ = "points";
   if (!NextLine("'points <integer>'") || !ExpectKeyword("points") ||
@@ -252,7 +227,7 @@ bool CacheParser::Parse(SolutionCacheEntry* entry) {
   }
 
   section_ = "checksum";
-  const std::uint64_t actual = Fnv1a(text_.substr(0, pos_));
+  const std::uint64_t actual = Fnv1a(cursor_.text.substr(0, cursor_.pos));
   std::string stored;
   if (!WordLine("checksum", &stored)) return false;
   if (stored != Hex(actual)) {
