@@ -7,6 +7,7 @@
 #include "src/io/task_file.h"
 #include "src/mechanisms/fourbar.h"
 
+#include "tests/run_outputs.h"
 #include "tests/run_synth.h"
 
 #include <gtest/gtest.h>
@@ -34,18 +35,12 @@ namespace {
 namespace fs = std::filesystem;
 
 using synth::testing::CommandResult;
+using synth::testing::ReadSummary;
 using synth::testing::RunSynth;
+using synth::testing::TaskPath;
 
 fs::path TempDir(const std::string& name) {
   return synth::testing::MakeTempDir("synth_fourbar_test", name);
-}
-
-std::string TaskPath(const char* name) { return std::string(SYNTH_SOURCE_DIR) + "/tasks/" + name; }
-
-nlohmann::json ReadSummary(const fs::path& out) {
-  const Expected<std::string> text = ReadTextFile((out / "summary.json").string());
-  EXPECT_TRUE(text.has_value());
-  return text ? nlohmann::json::parse(*text) : nlohmann::json::object();
 }
 
 double ColumnValue(const CsvTable& table, std::size_t row, const char* name) {

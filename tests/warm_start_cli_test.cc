@@ -6,6 +6,7 @@
 #include "src/io/file_util.h"
 #include "src/mechanisms/fourbar.h"
 
+#include "tests/run_outputs.h"
 #include "tests/run_synth.h"
 
 #include <gtest/gtest.h>
@@ -25,18 +26,12 @@ namespace {
 namespace fs = std::filesystem;
 
 using synth::testing::CommandResult;
+using synth::testing::ReadSummary;
 using synth::testing::RunSynth;
+using synth::testing::TaskPath;
 
 // Joints of the shipped tasks are of order 40 mm; distances are compared relative to this.
 constexpr double kScale = 40;
-
-std::string TaskPath(const char* name) { return std::string(SYNTH_SOURCE_DIR) + "/tasks/" + name; }
-
-nlohmann::json ReadSummary(const fs::path& out) {
-  const Expected<std::string> text = ReadTextFile((out / "summary.json").string());
-  EXPECT_TRUE(text.has_value());
-  return text ? nlohmann::json::parse(*text) : nlohmann::json::object();
-}
 
 // A crank-rocker with the ground pivots of tasks/fourbar-five-points.yaml, A = (0, 0) and
 // B = (40, 0): crank AC = 10, coupler CD ≈ 40.2, rocker BD ≈ 33.5 (Grashof, crank shortest).

@@ -3,6 +3,7 @@
 #include "src/io/csv.h"
 #include "src/io/file_util.h"
 
+#include "tests/run_outputs.h"
 #include "tests/run_synth.h"
 
 #include <gtest/gtest.h>
@@ -19,17 +20,12 @@ namespace {
 namespace fs = std::filesystem;
 
 using synth::testing::CommandResult;
+using synth::testing::ReadSummary;
 using synth::testing::RunSynth;
+using synth::testing::TaskPath;
 
 fs::path TempDir(const std::string& name) {
   return synth::testing::MakeTempDir("synth_watt1_test", name);
-}
-
-std::string Task(const char* name) { return std::string(SYNTH_SOURCE_DIR) + "/tasks/" + name; }
-
-nlohmann::json ReadSummary(const fs::path& dir) {
-  const Expected<std::string> text = ReadTextFile((dir / "summary.json").string());
-  return text ? nlohmann::json::parse(*text) : nlohmann::json();
 }
 
 TEST(Watt1Command, RejectsAPoseCountThatIsNotAnExactProblemWithItsPosition) {
@@ -50,7 +46,7 @@ TEST(Watt1Command, RejectsAPoseCountThatIsNotAnExactProblemWithItsPosition) {
 
 TEST(Watt1Command, SixPosesWriteTheCognatePivotColumnsAndTheLoopLog) {
   const fs::path out = TempDir("six") / "out";
-  const CommandResult run = RunSynth("watt1 " + Task("watt1-six-poses.yaml") +
+  const CommandResult run = RunSynth("watt1 " + TaskPath("watt1-six-poses.yaml") +
                                      " --quiet --seed 3 --target-count 30 --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json summary = ReadSummary(out);
@@ -74,7 +70,7 @@ TEST(Watt1Command, SixPosesWriteTheCognatePivotColumnsAndTheLoopLog) {
 
 TEST(Watt1Command, SevenPosesRunModuloTheCognateAndResume) {
   const fs::path out = TempDir("seven") / "out";
-  const CommandResult run = RunSynth("watt1 " + Task("watt1-seven-poses.yaml") +
+  const CommandResult run = RunSynth("watt1 " + TaskPath("watt1-seven-poses.yaml") +
                                      " --quiet --seed 2 --target-count 20 --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json first = ReadSummary(out);
