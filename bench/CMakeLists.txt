@@ -4,9 +4,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake AND TARGET syn
   include(${CMAKE_CURRENT_SOURCE_DIR}/estimator_calibration.cmake)
 endif()
 
-if(TARGET synth_mechanisms)
+if(TARGET synth_mechanisms AND TARGET synth_io)
   add_executable(mechanism_monodromy mechanism_monodromy.cc)
-  target_link_libraries(mechanism_monodromy PRIVATE synth_mechanisms synth_estimate synth_solver)
+  target_link_libraries(mechanism_monodromy PRIVATE synth_mechanisms synth_estimate synth_io
+                        synth_solver)
 endif()
 
 if(TARGET synth_mechanisms AND TARGET synth_io)

@@ -2,31 +2,43 @@
 // loop log, the Schnabel estimate (window 3) at the first loop where half of the known count
 // is found, wall and CPU time, and paths tracked.
 //
-//   build/bench/mechanism_monodromy PROBLEM [seed] [threads] [max_loops]
+//   build/bench/mechanism_monodromy PROBLEM [seed] [threads] [max_loops] [checkpoint]
 //
 // PROBLEM: alt (Alt's nine points; 1442 classes of 6), watt1-6 (Watt I, 6 poses, A and B
 // given; 5754), watt1-7 (7 poses, A given; classes of 2, about 17,400 estimated in
 // docs/watt1-runs.md), watt1-7b (7 poses, B given; 198,614 expected), watt1-8 (8 poses; about
 // 840,300 classes of 2, an estimate). Exit status 0 when the known count is reached.
+// With a checkpoint path, the state is saved there at every loop end and every 5 minutes
+// during a pass, and a later call with the same path resumes from it (max_loops 0 = no limit);
+// SIGINT or SIGTERM stops the run after saving.
 #include "src/estimate/capture_recapture.h"
+#include "src/io/checkpoint.h"
 #include "src/mechanisms/fourbar.h"
 #include "src/mechanisms/watt1.h"
 #include "src/solver/monodromy.h"
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
+#include <filesystem>
+#include <optional>
 #include <string>
 
 namespace {
+
+std::atomic<bool> g_interrupt{false};
+extern "C" void OnSignal(int) { g_interrupt.store(true); }
 
 struct Problem {
   synth::PolynomialSystem system;
   std::vector<synth::SymmetryMap> symmetries;
   synth::StartPair start;
   std::int64_t known_classes = 0;
+  bool count_is_known = true;  // false: known_classes is an estimate
 };
 
 bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) {
@@ -50,7 +62,8 @@ bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) 
   for (int k = 0; k < 4; ++k) {
     if (name != watt1[k].first) continue;
     Watt1Problem p = BuildWatt1Problem(watt1[k].second);
-    *problem = {p.system, p.symmetries, MakeWatt1StartPair(watt1[k].second, rng), known[k]};
+    *problem = {p.system, p.symmetries, MakeWatt1StartPair(watt1[k].second, rng), known[k],
+                k != 1 && k != 3};
     return true;
   }
   return false;
@@ -65,16 +78,39 @@ int main(int argc, char** argv) {
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
   Problem problem;
   if (!MakeProblem(name, seed, &problem)) {
-    std::fprintf(stderr, "unknown problem '%s' (alt, watt1-6, watt1-7, watt1-7b, watt1-8)\n", name.c_str());
+    std::fprintf(stderr, "unknown problem '%s' (alt, watt1-6, watt1-7, watt1-7b, watt1-8)\n",
+                 name.c_str());
     return 2;
   }
   MonodromyOptions options;
   options.seed = seed;
   options.threads = threads;
-  if (argc > 4) options.max_loops = std::atoi(argv[4]);
+  if (argc > 4 && std::atoi(argv[4]) > 0) options.max_loops = std::atoi(argv[4]);
+  const std::string checkpoint = argc > 5 ? argv[5] : "";
+  const std::string fingerprint = name + " seed " + std::to_string(seed);
   MonodromySolver solver(problem.system, problem.symmetries, options);
   const std::int64_t known = problem.known_classes;
   std::vector<LoopCounts> counts;
+  std::optional<MonodromyState> resumed;
+  if (!checkpoint.empty() && std::filesystem::exists(checkpoint)) {
+    std::string stored;
+    Expected<MonodromyState> state = ReadCheckpoint(checkpoint, &stored);
+    if (!state) {
+      std::fprintf(stderr, "%s\n", ToString(state.error()).c_str());
+      return 2;
+    }
+    if (stored != fingerprint) {
+      std::fprintf(stderr, "%s is a checkpoint of '%s', not of '%s'\n", checkpoint.c_str(),
+                   stored.c_str(), fingerprint.c_str());
+      return 2;
+    }
+    resumed = std::move(*state);
+    for (const LoopRecord& r : resumed->loops) counts.push_back({r.started, r.ended, r.recaptured});
+    std::printf("resuming %s after loop %zu: %lld classes known, %lld paths tracked\n",
+                checkpoint.c_str(), resumed->loops.size(),
+                static_cast<long long>(resumed->representatives.size()),
+                static_cast<long long>(resumed->paths_tracked));
+  }
   bool reported_half = false;
   MonodromyCallbacks callbacks;
   callbacks.on_loop = [&](const LoopRecord& r, const SolutionSet&) {
@@ -99,11 +135,38 @@ int main(int argc, char** argv) {
           100.0 * (e.schnabel.value - static_cast<double>(known)) / static_cast<double>(known));
     }
     std::fflush(stdout);
+    // A literature count, once reached, needs no further loops; estimated counts do.
+    if (problem.count_is_known && r.known_after >= known) {
+      std::printf("  the known count %lld is reached\n", static_cast<long long>(known));
+      return false;
+    }
     return true;
   };
+  auto last_save = std::chrono::steady_clock::now();
+  if (!checkpoint.empty()) {
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    callbacks.on_checkpoint = [&](const MonodromyStateView& view) {
+      const auto now = std::chrono::steady_clock::now();
+      if (view.pending_loop != 0 && now - last_save < std::chrono::minutes(5)) return;
+      std::string error;
+      if (!WriteCheckpoint(checkpoint, view, fingerprint, &error)) {
+        std::fprintf(stderr, "checkpoint not saved: %s\n", error.c_str());
+      }
+      last_save = std::chrono::steady_clock::now();
+    };
+  }
   const auto wall0 = std::chrono::steady_clock::now();
   const std::clock_t cpu0 = std::clock();
-  const MonodromySummary summary = solver.Solve(problem.start.p, {problem.start.x}, callbacks);
+  const MonodromySummary summary =
+      resumed ? solver.Resume(*resumed, callbacks, &g_interrupt)
+              : solver.Solve(problem.start.p, {problem.start.x}, callbacks, &g_interrupt);
+  if (!checkpoint.empty()) {
+    std::string error;
+    if (!WriteCheckpoint(checkpoint, solver.View(), fingerprint, &error)) {
+      std::fprintf(stderr, "checkpoint not saved: %s\n", error.c_str());
+    }
+  }
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
