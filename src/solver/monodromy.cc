@@ -236,8 +236,10 @@ MonodromySummary MonodromySolver::Solve(const VectorXc& base_parameters,
   for (const VectorXc& start : starts) {
     VectorXc x = start;
     const RefineResult refined = tracker.Refine(x, base_, 1e-13, 10);
-    if (!refined.converged || !(refined.condition <= options_.max_condition)) continue;
+    if (!(refined.condition <= options_.max_condition)) continue;
+    // Newton stalls at about condition × eps; a start that close to a regular solution is one.
     const double accuracy = AccuracyFromCondition(refined.condition);
+    if (!refined.converged && !(refined.last_update <= accuracy)) continue;
     if (solutions_->FindPoint(x, accuracy) >= 0) continue;
     solutions_->InsertClass(x, base_, accuracy);
   }

@@ -1,6 +1,7 @@
 #include "src/solver/monodromy.h"
 
 #include "src/core/random.h"
+#include "src/solver/expression.h"
 #include "src/solver/start_pair.h"
 #include "src/solver/test_systems.h"
 
@@ -203,6 +204,32 @@ TEST(Monodromy, RemoteTrackersShareThePassesAndTheResultIsTheSame) {
   for (int i = 0; i < local.solutions().num_points(); ++i) {
     EXPECT_EQ(shared.solutions().point(i), local.solutions().point(i)) << "point " << i;
   }
+}
+
+TEST(Monodromy, AcceptsAStartThatNewtonRefinesOnlyToItsConditioning) {
+  // Two nearly parallel lines: condition about 1e7, so Newton's updates stall near 1e-9,
+  // far above the 1e-13 a well-conditioned start reaches, yet the start is a regular solution.
+  PolynomialSystem system;
+  system.variables = {"x", "y"};
+  system.parameters = {"a", "b"};
+  const char* equations[] = {"x + y - a", "x + (1 + 1e-7)*y - b"};
+  for (const char* text : equations) {
+    system.equations.push_back(
+        *ParseExpression(text, system.variables, system.parameters, *system.pool));
+  }
+  VectorXc p(2);
+  p << Complex(3.0, 1.0), Complex(3.0 + 1e-6, 1.0 - 2e-7);
+  VectorXc start(2);
+  start[1] = (p[1] - p[0]) / 1e-7;
+  start[0] = p[0] - start[1];
+  MonodromyOptions options;
+  options.seed = 4;
+  options.threads = 1;
+  options.stale_loops = 1;
+  MonodromySolver solver(system, {}, options);
+  const MonodromySummary summary = solver.Solve(p, {start}, {});
+  EXPECT_NE(summary.termination, MonodromyTermination::kFailed) << summary.message;
+  EXPECT_EQ(summary.points, 1);
 }
 
 TEST(SolutionSet, MergesTwoComputationsOfAnIllConditionedPointWithinTheirAccuracy) {
