@@ -122,7 +122,8 @@ TEST(WarmStart, SecondTaskOfTheSameShapeIsWarmStartedAndGivesTheColdLinkages) {
   ASSERT_EQ(files.size(), 1u);
   EXPECT_TRUE(files[0].filename().string().starts_with("fourbar-"));
 
-  // Warm: one parameter homotopy from the cache point, then the trace test.
+  // Warm: one parameter homotopy from the cache point; completeness is inherited from the
+  // certified entry, so no trace test runs.
   const CommandResult warm = RunSynth("fourbar " + second + common + (dir / "warm").string());
   ASSERT_EQ(warm.exit_code, 0) << warm.output;
   EXPECT_NE(warm.output.find("warm start from " + files[0].string() + ": 36 solutions"),
@@ -135,8 +136,20 @@ TEST(WarmStart, SecondTaskOfTheSameShapeIsWarmStartedAndGivesTheColdLinkages) {
   EXPECT_EQ(summary["warm_start"]["failed"], 0);
   EXPECT_EQ(summary["solutions"], 36);
   EXPECT_EQ(summary["loops"], 0);
+  EXPECT_EQ(summary["trace_test"]["performed"], false);
   EXPECT_EQ(summary["trace_test"]["passed"], true);
+  EXPECT_EQ(summary["trace_test"]["inherited_from"], files[0].string());
   EXPECT_GT(summary["linkages"].get<int>(), 0);
+
+  // On request the warm set gets a trace test of its own, which it passes.
+  const CommandResult tested =
+      RunSynth("fourbar " + second + common + (dir / "tested").string() + " --test-warm-start");
+  ASSERT_EQ(tested.exit_code, 0) << tested.output;
+  const nlohmann::json tested_summary = ReadSummary(dir / "tested");
+  EXPECT_EQ(tested_summary["warm_start"]["used"], true);
+  EXPECT_EQ(tested_summary["trace_test"]["performed"], true);
+  EXPECT_EQ(tested_summary["trace_test"]["passed"], true);
+  EXPECT_FALSE(tested_summary["trace_test"].contains("inherited_from"));
 
   // The same linkages as a cold run of the second task.
   const CommandResult reference = RunSynth(
@@ -185,6 +198,7 @@ TEST(WarmStart, ADamagedCacheEntryFallsBackToMonodromyWithAMessage) {
             std::string::npos);
   EXPECT_EQ(summary["solutions"], 36);
   EXPECT_GT(summary["loops"].get<int>(), 0);
+  EXPECT_EQ(summary["trace_test"]["performed"], true);
   EXPECT_EQ(summary["trace_test"]["passed"], true);
   // The fallback's certified set replaces the damaged entry.
   EXPECT_EQ(summary["cache_store"]["written"], true);

@@ -24,12 +24,14 @@ struct CertifyArgs {
   std::string solutions_path;
   MonodromyFlags flags;
   CertifyFlags certify;
+  bool quiet = false;  // no progress of the W' search on stderr
 };
 
 int RunCertify(CertifyArgs& args) {
   namespace fs = std::filesystem;
   if (!args.directory.empty()) {
-    if (args.system_path.empty()) args.system_path = (fs::path(args.directory) / "system.yaml").string();
+    if (args.system_path.empty())
+      args.system_path = (fs::path(args.directory) / "system.yaml").string();
     if (args.parameters_path.empty()) {
       args.parameters_path = (fs::path(args.directory) / "parameters.csv").string();
     }
@@ -84,7 +86,9 @@ int RunCertify(CertifyArgs& args) {
   }
   const Evaluator evaluator(system);
   const CertifySummary krawczyk = CertifySolutions(evaluator, *points, *parameters, {});
-  const TraceTestResult trace = RunTraceTest(system, *parameters, *points, options, {}, &InterruptFlag());
+  const TraceTestResult trace =
+      RunTraceTest(system, *parameters, *points, options,
+                   args.quiet ? MonodromyCallbacks{} : OtherSolutionsProgress(), &InterruptFlag());
   std::printf(
       "trace test: %s, residual %.3g, %lld solutions, %lld other solutions, direction %s, form "
       "%s%s%s\n",
@@ -110,8 +114,10 @@ int RunCertify(CertifyArgs& args) {
 Command RegisterCertify(CLI::App& app) {
   auto args = std::make_shared<CertifyArgs>();
   CLI::App* sub = app.add_subcommand(
-      "certify", "Certify that a solution set is complete (trace test) and every point a distinct solution");
-  sub->add_option("DIR", args->directory, "Output directory of a run (system.yaml, parameters.csv, solutions.csv)");
+      "certify",
+      "Certify that a solution set is complete (trace test) and every point a distinct solution");
+  sub->add_option("DIR", args->directory,
+                  "Output directory of a run (system.yaml, parameters.csv, solutions.csv)");
   sub->add_option("--system", args->system_path, "System file");
   sub->add_option("--parameters", args->parameters_path, "CSV name,re,im of the parameters");
   sub->add_option("--solutions", args->solutions_path, "CSV with <v>_re,<v>_im columns");
@@ -122,6 +128,10 @@ Command RegisterCertify(CLI::App& app) {
                   "Parameters moved by the pencil, comma-separated (default: all)");
   sub->add_option("--trace-form", args->certify.form,
                   "Variable defining the linear form (default: random)");
+  sub->add_option("--trace-stale-loops", args->certify.other_stale_loops,
+                  "The search for W' stops after N loops without a new point")
+      ->check(CLI::PositiveNumber);
+  sub->add_flag("--quiet", args->quiet, "No progress of the search for the other solutions W'");
   args->flags.quiet = true;
   return [args, sub]() { return sub->parsed() ? RunCertify(*args) : -1; };
 }

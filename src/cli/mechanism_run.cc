@@ -226,7 +226,13 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
 int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver& solver,
            MonodromyRunResult& result, const MonodromyFlags& flags, const CertifyFlags& certify,
            const MechanismFinish& finish, CacheUse& cache, int svg) {
-  const CertificationResult certification = CertifyIfRequested(solver, flags, certify, dir, result);
+  // A warm start from a certified entry whose endpoints passed the checks is complete: a
+  // parameter homotopy from a complete set at a random complex point reaches every isolated
+  // regular solution at the task, and distinct endpoints rule out a jumped path.
+  const bool inherited = cache.warm_used && certify.certify && !certify.test_warm_start;
+  const CertificationResult certification =
+      inherited ? CertifyInherited(solver, flags, cache.path)
+                : CertifyIfRequested(solver, flags, certify, dir, result);
   if (certification.requested && certification.trace.passed && !cache.path.empty()) {
     StoreInCache(setup, solver, flags, &cache);
   } else if (cache.store_message.empty()) {
@@ -279,6 +285,8 @@ void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args) {
   app.add_flag("--no-cache", args.cache.disabled,
                "Neither warm-start from the solution cache nor write to it")
       ->excludes(cache);
+  app.add_flag("--test-warm-start", args.certify.test_warm_start,
+               "Run the trace test on a warm-started set too (it is complete by construction)");
   app.add_option("--svg", args.svg, "After the run, draw the first N candidates (synth draw)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);

@@ -17,7 +17,8 @@ namespace synth::cli {
 
 void MonodromyFlags::AddTo(CLI::App& app) {
   app.add_option("--seed", seed, "Seed of every random choice (same seed, same result)");
-  app.add_option("--threads", threads, "Worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "Worker threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--stale-loops", stale_loops, "Stop after K loops in a row with nothing new")
       ->check(CLI::PositiveNumber);
   app.add_option("--target-count", target_count, "Stop once K solutions (points) are known")
@@ -73,8 +74,12 @@ void AttachCluster(const std::unique_ptr<Cluster>& cluster, MonodromySolver& sol
 }
 
 nlohmann::json MonodromyFlags::ToJson() const {
-  return {{"seed", seed},         {"threads", threads},     {"stale_loops", stale_loops},
-          {"target_count", target_count}, {"coverage", coverage}, {"time_limit", time_limit},
+  return {{"seed", seed},
+          {"threads", threads},
+          {"stale_loops", stale_loops},
+          {"target_count", target_count},
+          {"coverage", coverage},
+          {"time_limit", time_limit},
           {"window", window}};
 }
 
@@ -118,8 +123,7 @@ std::vector<LoopCounts> Counts(const std::vector<LoopRecord>& loops) {
 
 MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& flags,
                                 const std::string& directory, const VectorXc& base,
-                                const std::vector<VectorXc>& starts,
-                                const MonodromyState* resume) {
+                                const std::vector<VectorXc>& starts, const MonodromyState* resume) {
   InstallInterruptHandler();
   const std::string checkpoint_path = (std::filesystem::path(directory) / kCheckpointFile).string();
   ProgressReporter reporter(flags.quiet);
@@ -188,8 +192,7 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
 
 nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
                                      const MonodromySolver& solver,
-                                     const MonodromyRunResult& result,
-                                     const MonodromyFlags& flags,
+                                     const MonodromyRunResult& result, const MonodromyFlags& flags,
                                      const CertificationResult* certification) {
   const SolutionSet& set = solver.solutions();
   std::vector<std::int64_t> ids;
@@ -210,8 +213,9 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
     for (int c = 0; c < set.num_classes(); ++c) {
       for (int p : set.class_points(c)) {
         certified.push_back(
-            {certification->krawczyk.certificates[static_cast<std::size_t>(p)].certified ? "true"
-                                                                                        : "false"});
+            {certification->krawczyk.certificates[static_cast<std::size_t>(p)].certified
+                 ? "true"
+                 : "false"});
       }
     }
     WriteOutput(directory, "solutions.csv",
@@ -230,9 +234,9 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
     const Estimate* e[3] = {&result.estimates[k].lincoln_petersen, &result.estimates[k].chapman,
                             &result.estimates[k].schnabel};
     for (int panel = 0; panel < 3; ++panel) {
-      panels[static_cast<std::size_t>(panel)].push_back(
-          {r.loop, static_cast<double>(r.known_after), e[panel]->available, e[panel]->value,
-           e[panel]->low, e[panel]->high});
+      panels[static_cast<std::size_t>(panel)].push_back({r.loop, static_cast<double>(r.known_after),
+                                                         e[panel]->available, e[panel]->value,
+                                                         e[panel]->low, e[panel]->high});
     }
   }
   WriteOutput(directory, "estimates.svg",
@@ -303,11 +307,15 @@ MonodromyRunResult ResumeRun(MonodromySolver& solver, const MonodromyFlags& flag
 
 int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification) {
   switch (summary.termination) {
-    case MonodromyTermination::kInterrupted: return kExitInterrupted;
-    case MonodromyTermination::kFailed: return kExitRuntimeFailure;
-    default: break;
+    case MonodromyTermination::kInterrupted:
+      return kExitInterrupted;
+    case MonodromyTermination::kFailed:
+      return kExitRuntimeFailure;
+    default:
+      break;
   }
-  if (certification && certification->requested && !certification->trace.passed) {
+  if (certification && certification->requested && !certification->trace.passed &&
+      !certification->inherited) {
     return kExitNotCertified;
   }
   return kExitOk;
@@ -329,10 +337,18 @@ void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
                  "Parameters moved by the trace test's pencil, comma-separated (default: all)");
   app.add_option("--trace-form", form,
                  "Variable defining the trace test's linear form (default: a random form)");
+  app.add_option("--trace-stale-loops", other_stale_loops,
+                 "The trace test's search for W' stops after N loops without a new point")
+      ->check(CLI::PositiveNumber);
 }
 
 nlohmann::json CertifyFlags::ToJson() const {
-  return {{"certify", certify}, {"rounds", rounds}, {"direction", direction}, {"form", form}};
+  return {{"certify", certify},
+          {"rounds", rounds},
+          {"direction", direction},
+          {"form", form},
+          {"other_stale_loops", other_stale_loops},
+          {"test_warm_start", test_warm_start}};
 }
 
 CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on) {
@@ -341,15 +357,19 @@ CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on)
   flags.rounds = json.value("rounds", flags.rounds);
   flags.direction = json.value("direction", std::string());
   flags.form = json.value("form", std::string());
+  flags.other_stale_loops = json.value("other_stale_loops", flags.other_stale_loops);
+  flags.test_warm_start = json.value("test_warm_start", flags.test_warm_start);
   return flags;
 }
 
-bool CertifyFlags::ToOptions(const PolynomialSystem& system, const MonodromyFlags& flags,
-                             int round, TraceTestOptions* options, std::string* why) const {
+bool CertifyFlags::ToOptions(const PolynomialSystem& system, const MonodromyFlags& flags, int round,
+                             TraceTestOptions* options, std::string* why) const {
   options->seed = flags.seed * 1000 + static_cast<std::uint64_t>(round) + 17;
   options->monodromy = flags.ToOptions();
   options->monodromy.seed = options->seed;
   options->monodromy.time_limit_seconds = 0;
+  options->monodromy.stale_loops = other_stale_loops;
+  options->monodromy.target_count = 0;  // the user's target counts W, not W'
   options->direction_parameters.clear();
   std::size_t start = 0;
   while (start < direction.size()) {
@@ -375,6 +395,32 @@ bool CertifyFlags::ToOptions(const PolynomialSystem& system, const MonodromyFlag
   return true;
 }
 
+MonodromyCallbacks OtherSolutionsProgress() {
+  MonodromyCallbacks callbacks;
+  callbacks.on_loop = [](const LoopRecord& r, const SolutionSet&) {
+    std::fprintf(stderr, "trace test W' loop %d: known %lld (+%lld), recaptured %lld/%lld\n",
+                 r.loop, static_cast<long long>(r.known_after),
+                 static_cast<long long>(r.new_classes), static_cast<long long>(r.recaptured),
+                 static_cast<long long>(r.started));
+    return true;
+  };
+  return callbacks;
+}
+
+namespace {
+
+CertifySummary CertifyPoints(const MonodromySolver& solver, const MonodromyFlags& flags) {
+  std::vector<VectorXc> points;
+  const SolutionSet& set = solver.solutions();
+  for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
+  CertifySummary krawczyk =
+      CertifySolutions(solver.evaluator(), points, solver.base_parameters(), {});
+  if (!flags.quiet) std::fprintf(stderr, "%s\n", krawczyk.BriefReport().c_str());
+  return krawczyk;
+}
+
+}  // namespace
+
 CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& flags,
                                const CertifyFlags& certify, const std::string& directory,
                                MonodromyRunResult& result) {
@@ -391,22 +437,13 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
     const SolutionSet& set = solver.solutions();
     for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
     if (!flags.quiet) {
-      std::fprintf(stderr, "trace test (round %d): %zu solutions, searching the other solutions W'\n",
+      std::fprintf(stderr,
+                   "trace test (round %d): %zu solutions, searching the other solutions W'\n",
                    out.rounds + 1, points.size());
     }
-    // The search for W' can be long: report each of its loops like the main run's.
-    MonodromyCallbacks other_callbacks;
-    if (!flags.quiet) {
-      other_callbacks.on_loop = [](const LoopRecord& r, const SolutionSet&) {
-        std::fprintf(stderr, "trace test W' loop %d: known %lld (+%lld), recaptured %lld/%lld\n",
-                     r.loop, static_cast<long long>(r.known_after),
-                     static_cast<long long>(r.new_classes), static_cast<long long>(r.recaptured),
-                     static_cast<long long>(r.started));
-        return true;
-      };
-    }
     out.trace = RunTraceTest(solver.system(), solver.base_parameters(), points, options,
-                             other_callbacks, &InterruptFlag());
+                             flags.quiet ? MonodromyCallbacks{} : OtherSolutionsProgress(),
+                             &InterruptFlag());
     ++out.rounds;
     if (!flags.quiet) {
       std::fprintf(stderr, "trace test (round %d): %s, residual %.3g, %lld other solutions%s%s\n",
@@ -422,11 +459,22 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
     result = RunMonodromy(solver, more, directory, state.base_parameters, {}, &state);
     if (result.summary.termination == MonodromyTermination::kInterrupted) break;
   }
-  std::vector<VectorXc> points;
-  const SolutionSet& set = solver.solutions();
-  for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
-  out.krawczyk = CertifySolutions(solver.evaluator(), points, solver.base_parameters(), {});
-  if (!flags.quiet) std::fprintf(stderr, "%s\n", out.krawczyk.BriefReport().c_str());
+  out.krawczyk = CertifyPoints(solver, flags);
+  return out;
+}
+
+CertificationResult CertifyInherited(const MonodromySolver& solver, const MonodromyFlags& flags,
+                                     const std::string& source) {
+  CertificationResult out;
+  out.requested = true;
+  out.inherited = true;
+  out.inherited_from = source;
+  out.trace.solutions = solver.solutions().num_points();
+  out.trace.message =
+      "not run: the set was carried from a certified cache entry by a parameter homotopy whose "
+      "endpoints are all distinct regular solutions";
+  if (!flags.quiet) std::fprintf(stderr, "trace test: %s\n", out.trace.message.c_str());
+  out.krawczyk = CertifyPoints(solver, flags);
   return out;
 }
 
@@ -452,6 +500,11 @@ void AddCertification(const std::string& directory, const CertificationResult& c
                           {"rounds", c.rounds},
                           {"paths_tracked", c.trace.paths_tracked}};
   if (!c.trace.message.empty()) trace["message"] = c.trace.message;
+  if (c.inherited) {
+    // Complete without a test of its own: "passed" says the set is certified complete.
+    trace["passed"] = true;
+    trace["inherited_from"] = c.inherited_from;
+  }
   summary["trace_test"] = trace;
   summary["certified_solutions"] = c.krawczyk.certified;
   summary["certificate_boxes_disjoint"] = c.krawczyk.boxes_disjoint;

@@ -50,6 +50,12 @@ struct CertifyFlags {
   int rounds = 3;
   std::string direction;  // comma-separated parameter names; empty = all parameters
   std::string form;       // variable name; empty = a random linear form
+  // The W' search stops after this many loops without a new point. One is enough: a W' that
+  // is still incomplete makes the test fail (never pass), and the next round searches again.
+  int other_stale_loops = 1;
+  // Run the trace test on a warm-started set as well (its completeness already follows from
+  // the certified cache entry; see docs/warm-start.md).
+  bool test_warm_start = false;
 
   void AddTo(CLI::App& app, bool default_on);
   nlohmann::json ToJson() const;
@@ -59,8 +65,15 @@ struct CertifyFlags {
                  TraceTestOptions* options, std::string* why) const;
 };
 
+// The search for W' can be long: callbacks that report each of its loops on stderr.
+MonodromyCallbacks OtherSolutionsProgress();
+
 struct CertificationResult {
   bool requested = false;
+  // Completeness carried over from a certified set (a warm start from the solution cache whose
+  // endpoints are all distinct and regular): no trace test ran, and none was needed.
+  bool inherited = false;
+  std::string inherited_from;  // the cache file
   TraceTestResult trace;
   int rounds = 0;
   CertifySummary krawczyk;
@@ -75,6 +88,11 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
 
 // CertifyRun when certification was asked for and monodromy finished (not interrupted, not
 // failed); otherwise a result with requested = false.
+// For a set that is complete by construction (see CertificationResult::inherited): only the
+// Krawczyk certificates of its points.
+CertificationResult CertifyInherited(const MonodromySolver& solver, const MonodromyFlags& flags,
+                                     const std::string& source);
+
 CertificationResult CertifyIfRequested(MonodromySolver& solver, const MonodromyFlags& flags,
                                        const CertifyFlags& certify, const std::string& directory,
                                        MonodromyRunResult& result);
@@ -87,8 +105,7 @@ void AddCertification(const std::string& directory, const CertificationResult& c
 // the checkpoint in `directory` and reporting progress on stderr.
 MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& flags,
                                 const std::string& directory, const VectorXc& base,
-                                const std::vector<VectorXc>& starts,
-                                const MonodromyState* resume);
+                                const std::vector<VectorXc>& starts, const MonodromyState* resume);
 
 // Writes solutions.csv, parameters.csv, loops.csv, estimates.svg and returns the summary JSON
 // (the caller adds its own fields and writes it with WriteSummary).
@@ -100,7 +117,8 @@ bool WriteSummary(const std::string& directory, const nlohmann::json& summary);
 
 // Exit code for a finished run: 130 when interrupted, 1 when it failed, 3 when a requested
 // certificate failed, else 0.
-int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* certification = nullptr);
+int ExitCodeFor(const MonodromySummary& summary,
+                const CertificationResult* certification = nullptr);
 
 inline constexpr const char* kCheckpointFile = "checkpoint.txt";
 
