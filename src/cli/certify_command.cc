@@ -85,7 +85,10 @@ int RunCertify(CertifyArgs& args) {
     return kExitBadInput;
   }
   const Evaluator evaluator(system);
-  const CertifySummary krawczyk = CertifySolutions(evaluator, *points, *parameters, {});
+  CertifyOptions krawczyk_options;
+  krawczyk_options.threads = args.flags.threads;
+  const CertifySummary krawczyk =
+      CertifySolutions(evaluator, *points, *parameters, krawczyk_options);
   const TraceTestResult trace =
       RunTraceTest(system, *parameters, *points, options,
                    args.quiet ? MonodromyCallbacks{} : OtherSolutionsProgress(), &InterruptFlag());

@@ -413,8 +413,10 @@ CertifySummary CertifyPoints(const MonodromySolver& solver, const MonodromyFlags
   std::vector<VectorXc> points;
   const SolutionSet& set = solver.solutions();
   for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
+  CertifyOptions options;
+  options.threads = flags.threads;
   CertifySummary krawczyk =
-      CertifySolutions(solver.evaluator(), points, solver.base_parameters(), {});
+      CertifySolutions(solver.evaluator(), points, solver.base_parameters(), options);
   if (!flags.quiet) std::fprintf(stderr, "%s\n", krawczyk.BriefReport().c_str());
   return krawczyk;
 }

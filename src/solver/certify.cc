@@ -1,11 +1,14 @@
 #include "src/solver/certify.h"
 
+#include "src/core/parallel_for.h"
+
 #include <Eigen/LU>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <span>
 #include <sstream>
@@ -258,6 +261,7 @@ bool CertifyOptions::Validate(std::string* why) const {
     return fail("radius_growth must be > 1");
   if (max_attempts < 1) return fail("max_attempts must be >= 1");
   if (newton_steps < 0) return fail("newton_steps must be >= 0");
+  if (threads < 0) return fail("threads must be >= 0");
   if (!(max_relative_error > 0 && std::isfinite(max_relative_error))) {
     return fail("max_relative_error must be > 0");
   }
@@ -299,10 +303,17 @@ CertifySummary CertifySolutions(const Evaluator& evaluator, const std::vector<Ve
   CertifySummary summary;
   summary.total = static_cast<int>(xs.size());
   summary.certificates.resize(xs.size());
-  CertifyWorkspace ws(evaluator);
+  const int threads = std::min(ResolveThreads(options.threads), std::max(1, summary.total));
+  std::vector<std::unique_ptr<CertifyWorkspace>> workspaces;
+  for (int t = 0; t < threads; ++t)
+    workspaces.push_back(std::make_unique<CertifyWorkspace>(evaluator));
+  ParallelFor(summary.total, threads, [&](int t, int s) {
+    const std::size_t k = static_cast<std::size_t>(s);
+    CertifyInto(evaluator, xs[k], p, options, *workspaces[static_cast<std::size_t>(t)],
+                summary.certificates[k]);
+  });
   std::vector<int> certified;
   for (std::size_t s = 0; s < xs.size(); ++s) {
-    CertifyInto(evaluator, xs[s], p, options, ws, summary.certificates[s]);
     if (summary.certificates[s].certified) certified.push_back(static_cast<int>(s));
   }
   summary.certified = static_cast<int>(certified.size());

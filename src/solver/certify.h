@@ -58,6 +58,9 @@ struct CertifyOptions {
   // accurate solution is therefore not certified, even where a box around it (or around the
   // zero Newton's method finds from it) could be.
   double max_relative_error = 1e-6;
+  // Threads of CertifySolutions (0 = all cores); each point is certified on its own, so the
+  // certificates do not depend on it.
+  int threads = 1;
 
   // False, with the name of the first bad field in *why, when an option is out of range.
   bool Validate(std::string* why) const;
@@ -105,7 +108,7 @@ struct CertifySummary {
   std::string BriefReport() const;
 };
 
-// Certifies every solution (serially, one workspace) and checks that the certified boxes are
+// Certifies every solution (on options.threads threads, a workspace each) and checks that the certified boxes are
 // pairwise disjoint.
 CertifySummary CertifySolutions(const Evaluator& evaluator, const std::vector<VectorXc>& xs,
                                 const VectorXc& p, const CertifyOptions& options);

@@ -299,6 +299,29 @@ TEST(Certify, CertifiesAllSeventySolutionsOfCyclicFiveWithDisjointBoxes) {
   ExpectAllCertifiedAndDistinct(SolveFamilyByMonodromy(CyclicFamily(5), 2), 70);
 }
 
+TEST(Certify, ThreeThreadsGiveTheCertificatesOfOne) {
+  const SolvedFamily& solved = DenseQuadraticsSix();
+  const Evaluator evaluator(solved.system);
+  std::vector<VectorXc> points = solved.solutions;
+  points.push_back(points[5]);  // listed twice: the overlap must be found by both
+  points[9][0] += 1e-3;         // not a solution: refused by both
+  CertifyOptions serial;
+  CertifyOptions threaded;
+  threaded.threads = 3;
+  const CertifySummary one = CertifySolutions(evaluator, points, solved.parameters, serial);
+  const CertifySummary three = CertifySolutions(evaluator, points, solved.parameters, threaded);
+  EXPECT_EQ(one.certified, 64);
+  EXPECT_EQ(three.certified, one.certified);
+  EXPECT_FALSE(three.boxes_disjoint);
+  EXPECT_EQ(three.overlapping, one.overlapping);
+  ASSERT_EQ(three.certificates.size(), one.certificates.size());
+  for (std::size_t s = 0; s < one.certificates.size(); ++s) {
+    EXPECT_EQ(three.certificates[s].certified, one.certificates[s].certified) << s;
+    EXPECT_EQ(three.certificates[s].center, one.certificates[s].center) << s;
+    EXPECT_EQ(three.certificates[s].radius, one.certificates[s].radius) << s;
+  }
+}
+
 // The solution of smallest ∞-norm, so that 1e-3 is large relative to it.
 std::size_t SmallestSolution(const SolvedFamily& solved) {
   std::size_t best = 0;
@@ -464,6 +487,11 @@ TEST(CertifyOptions, ValidateNamesTheBadField) {
   options.max_relative_error = std::nan("");
   EXPECT_FALSE(options.Validate(&why));
   EXPECT_NE(why.find("max_relative_error"), std::string::npos);
+  options = CertifyOptions();
+  options.threads = -1;
+  EXPECT_FALSE(options.Validate(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos);
+  options.max_relative_error = std::nan("");
   const Evaluator evaluator(OneVariable("x^2 - 2"));
   const SolutionCertificate c =
       CertifySolution(evaluator, VectorXc::Constant(1, 1.4142135623730951), VectorXc(0), options);

@@ -1,5 +1,6 @@
 #include "src/solver/trace_test.h"
 
+#include "src/core/parallel_for.h"
 #include "src/core/random.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/tracker.h"
@@ -31,24 +32,12 @@ std::vector<ExprId> PencilEquations(const PolynomialSystem& system, const Vector
   std::vector<ExprId> parameter_images;
   for (int j = 0; j < system.num_parameters(); ++j) {
     const ExprId base = keep_parameters ? pool.Parameter(j) : pool.Constant(p_star[j]);
-    parameter_images.push_back(v[j] == Complex(0.0)
-                                   ? base
-                                   : pool.Add(base, pool.Mul(pool.Constant(v[j]), lambda)));
+    parameter_images.push_back(
+        v[j] == Complex(0.0) ? base : pool.Add(base, pool.Mul(pool.Constant(v[j]), lambda)));
   }
   std::vector<ExprId> equations;
   for (ExprId eq : system.equations) equations.push_back(pool.Substitute(eq, {}, parameter_images));
   return equations;
-}
-
-template <typename Body>
-void ParallelFor(int count, int threads, Body body) {
-  std::atomic<int> next{0};
-  auto worker = [&](int t) {
-    for (int i = next++; i < count; i = next++) body(t, i);
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < threads; ++t) pool.emplace_back(worker, t);
-  for (std::thread& th : pool) th.join();
 }
 
 }  // namespace
@@ -110,7 +99,8 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   other.pool = system.pool;
   other.equations = PencilEquations(system, p_star, v, /*keep_parameters=*/true);
   ExprId form = pool.Constant(-1.0);
-  for (int k = 0; k < n; ++k) form = pool.Add(form, pool.Mul(pool.Parameter(m + k), pool.Variable(k)));
+  for (int k = 0; k < n; ++k)
+    form = pool.Add(form, pool.Mul(pool.Parameter(m + k), pool.Variable(k)));
   other.equations.push_back(form);
   VectorXc other_base(m + n);
   other_base << p_star, a;
@@ -140,7 +130,8 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     return result;
   }
   MonodromySolver other_solver(other, {}, options.monodromy);
-  result.other_monodromy = other_solver.Solve(other_base, {*other_start}, other_callbacks, interrupt);
+  result.other_monodromy =
+      other_solver.Solve(other_base, {*other_start}, other_callbacks, interrupt);
   result.paths_tracked += result.other_monodromy.paths_tracked;
   result.path_failures += result.other_monodromy.path_failures;
   if (result.other_monodromy.termination == MonodromyTermination::kInterrupted) {
@@ -183,9 +174,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   const int count = static_cast<int>(points.size());
   std::vector<VectorXc> at1(points.size()), at2(points.size());
   std::vector<char> ok(points.size(), 0);
-  int threads = options.monodromy.threads > 0 ? options.monodromy.threads
-                                              : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(1, threads);
+  const int threads = ResolveThreads(options.monodromy.threads);
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int t = 0; t < threads; ++t) trackers.push_back(std::make_unique<Tracker>(pencil_evaluator));
   ParallelFor(count, threads, [&](int t, int i) {
