@@ -500,7 +500,9 @@ void AddCertification(const std::string& directory, const CertificationResult& c
                           {"direction", c.trace.direction},
                           {"form", c.trace.form},
                           {"rounds", c.rounds},
-                          {"paths_tracked", c.trace.paths_tracked}};
+                          {"paths_tracked", c.trace.paths_tracked},
+                          {"pencil_retries", c.trace.pencil_retries},
+                          {"path_failures", c.trace.path_failures}};
   if (!c.trace.message.empty()) trace["message"] = c.trace.message;
   if (c.inherited) {
     // Complete without a test of its own: "passed" says the set is certified complete.

@@ -169,30 +169,40 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   t0v[0] = 0.0;
   t1v[0] = t1;
   t2v[0] = t2;
+  // A failed path is tried again with stricter step control, first straight and then along
+  // detours 0 -> t_mid -> t_end: the trace only needs the whole fibre at t_end, which does not
+  // depend on the route (distinctness is checked below).
+  constexpr int kDetours = 8;
   std::vector<Complex> detours;
-  for (int d = 0; d < 4; ++d) detours.push_back(0.5 * rng.ComplexNormal());
+  for (int d = 0; d < kDetours; ++d) detours.push_back(0.5 * rng.ComplexNormal());
   const int count = static_cast<int>(points.size());
   std::vector<VectorXc> at1(points.size()), at2(points.size());
   std::vector<char> ok(points.size(), 0);
   const int threads = ResolveThreads(options.monodromy.threads);
-  std::vector<std::unique_ptr<Tracker>> trackers;
-  for (int t = 0; t < threads; ++t) trackers.push_back(std::make_unique<Tracker>(pencil_evaluator));
+  std::vector<std::unique_ptr<Tracker>> trackers, strict_trackers;
+  for (int t = 0; t < threads; ++t) {
+    trackers.push_back(std::make_unique<Tracker>(pencil_evaluator, options.monodromy.tracker));
+    strict_trackers.push_back(
+        std::make_unique<Tracker>(pencil_evaluator, options.monodromy.tracker.Stricter()));
+  }
+  std::atomic<std::int64_t> retried{0};
   ParallelFor(count, threads, [&](int t, int i) {
     Tracker& tracker = *trackers[static_cast<std::size_t>(t)];
+    Tracker& strict = *strict_trackers[static_cast<std::size_t>(t)];
     const std::size_t k = static_cast<std::size_t>(i);
     PathResult r1 = tracker.Track(points[k], t0v, t1v);
     PathResult r2 = tracker.Track(points[k], t0v, t2v);
-    // A failed path is retried along detours 0 -> t_mid -> t_end: the trace only needs the
-    // whole fibre at t_end, which does not depend on the route (distinctness is checked below).
-    for (int detour = 0; detour < 4; ++detour) {
-      for (PathResult* r : {&r1, &r2}) {
-        if (r->status == PathStatus::kSuccess) continue;
-        const VectorXc& end = r == &r1 ? t1v : t2v;
+    for (PathResult* r : {&r1, &r2}) {
+      if (r->status == PathStatus::kSuccess) continue;
+      ++retried;
+      const VectorXc& end = r == &r1 ? t1v : t2v;
+      *r = strict.Track(points[k], t0v, end);
+      for (int detour = 0; detour < kDetours && r->status != PathStatus::kSuccess; ++detour) {
         VectorXc mid(1);
         mid[0] = detours[static_cast<std::size_t>(detour)];
-        PathResult first = tracker.Track(points[k], t0v, mid);
+        PathResult first = strict.Track(points[k], t0v, mid);
         if (first.status != PathStatus::kSuccess) continue;
-        *r = tracker.Track(first.x, mid, end);
+        *r = strict.Track(first.x, mid, end);
       }
     }
     if (r1.status == PathStatus::kSuccess && r2.status == PathStatus::kSuccess) {
@@ -201,6 +211,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
       ok[k] = 1;
     }
   });
+  result.pencil_retries = retried.load();
   result.paths_tracked += 2 * count;
   std::int64_t jumps = 0;
   std::int64_t pencil_failures = 0;

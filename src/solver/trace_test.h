@@ -42,13 +42,14 @@ struct TraceTestOptions {
 struct TraceTestResult {
   bool performed = false;
   bool passed = false;
-  double residual = 0;  // linearity defect relative to Σ‖point‖
+  double residual = 0;               // linearity defect relative to Σ‖point‖
   std::int64_t solutions = 0;        // #W
   std::int64_t other_solutions = 0;  // #W′
   std::int64_t paths_tracked = 0;    // pencil paths plus W′ monodromy paths
   std::int64_t path_failures = 0;
-  std::string direction;  // "all" or the parameter names
-  std::string form;       // "random" or the variable name
+  std::int64_t pencil_retries = 0;  // pencil paths tried again after a failure
+  std::string direction;            // "all" or the parameter names
+  std::string form;                 // "random" or the variable name
   std::string message;
   MonodromySummary other_monodromy;  // the loop log of the W′ search
 };
