@@ -1,6 +1,7 @@
 #include "src/cli/monodromy_run.h"
 
 #include "src/cli/run_support.h"
+#include "src/core/parallel_for.h"
 #include "src/io/checkpoint.h"
 #include "src/io/run_files.h"
 #include "src/io/svg_plot.h"
@@ -56,8 +57,7 @@ bool JoinClusterIfRequested(const MonodromyFlags& flags, const PolynomialSystem&
     std::signal(SIGTERM, SIG_IGN);
     // The same tracker options as rank 0's solver: both come from the same flags.
     const MonodromySolver solver(system, {}, flags.ToOptions());
-    const int threads =
-        flags.threads > 0 ? flags.threads : static_cast<int>(std::thread::hardware_concurrency());
+    const int threads = ResolveThreads(flags.threads);
     (*cluster)->ServeAsWorker(solver.evaluator(), solver.tracker_options(), threads);
     *exit_code = kExitOk;
     return false;

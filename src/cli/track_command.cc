@@ -2,6 +2,7 @@
 // for every start solution.
 #include "src/cli/commands.h"
 #include "src/cli/run_support.h"
+#include "src/core/parallel_for.h"
 #include "src/io/run_files.h"
 #include "src/io/system_file.h"
 #include "src/solver/tracker.h"
@@ -55,8 +56,8 @@ int RunTrack(const TrackArgs& args) {
   const Evaluator evaluator(system);
   const std::vector<VectorXc>& starts = file->start_solutions;
   std::vector<PathResult> results(starts.size());
-  int threads = args.threads > 0 ? args.threads : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::clamp(threads, 1, std::max(1, static_cast<int>(starts.size())));
+  const int threads =
+      std::min(ResolveThreads(args.threads), std::max(1, static_cast<int>(starts.size())));
   std::atomic<std::size_t> next{0};
   auto worker = [&]() {
     Tracker tracker(evaluator);

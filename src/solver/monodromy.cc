@@ -1,5 +1,6 @@
 #include "src/solver/monodromy.h"
 
+#include "src/core/parallel_for.h"
 #include "src/core/random.h"
 
 #include <algorithm>
@@ -274,9 +275,7 @@ MonodromySummary MonodromySolver::Resume(const MonodromyState& state,
 MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
                                       const std::atomic<bool>* interrupt) {
   const auto t0 = Clock::now();
-  int threads = options_.threads > 0 ? options_.threads
-                                     : static_cast<int>(std::thread::hardware_concurrency());
-  threads = std::max(threads, 1);
+  const int threads = ResolveThreads(options_.threads);
   std::vector<std::unique_ptr<Tracker>> trackers;
   for (int t = 0; t < threads; ++t) {
     trackers.push_back(std::make_unique<Tracker>(evaluator_, options_.tracker));

@@ -1,5 +1,6 @@
 #include "src/solver/parameter_homotopy.h"
 
+#include "src/core/parallel_for.h"
 #include "src/solver/evaluator.h"
 
 #include <algorithm>
@@ -145,9 +146,7 @@ ParameterHomotopyResult TrackParameterHomotopy(const PolynomialSystem& system,
   const auto t0 = Clock::now();
   ParameterHomotopyResult result;
   ParameterHomotopySummary& summary = result.summary;
-  int threads =
-      options.threads > 0 ? options.threads : static_cast<int>(std::thread::hardware_concurrency());
-  summary.threads = std::max(threads, 1);
+  summary.threads = ResolveThreads(options.threads);
   summary.paths = static_cast<std::int64_t>(starts.size());
   auto finish = [&](ParameterHomotopyTermination termination) {
     summary.termination = termination;
