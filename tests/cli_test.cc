@@ -228,9 +228,17 @@ TEST_F(CliTest, CertifyAcceptsACompleteSetAndRejectsIncompleteOrDuplicatedOnes) 
   EXPECT_NE(summary->find("\"passed\": true"), std::string::npos) << *summary;
   EXPECT_NE(summary->find("\"certified_solutions\": 16"), std::string::npos) << *summary;
 
+  // By default the set is moved to a random complex point and tested there; --trace-at task
+  // tests it where it was solved. Both certify the complete set.
   const CommandResult complete = RunSynth("certify " + out);
   EXPECT_EQ(complete.exit_code, 0) << complete.output;
   EXPECT_NE(complete.output.find("trace test: passed"), std::string::npos) << complete.output;
+  EXPECT_NE(complete.output.find("at the random point"), std::string::npos) << complete.output;
+  EXPECT_NE(summary->find("\"point\": \"random\""), std::string::npos) << *summary;
+  const CommandResult at_task = RunSynth("certify " + out + " --trace-at task");
+  EXPECT_EQ(at_task.exit_code, 0) << at_task.output;
+  EXPECT_NE(at_task.output.find("trace test: passed"), std::string::npos) << at_task.output;
+  EXPECT_NE(at_task.output.find("at the task"), std::string::npos) << at_task.output;
 
   // The same set with its last solution removed, and with its first solution twice.
   Expected<std::string> solutions = ReadTextFile(out + "/solutions.csv");
@@ -245,9 +253,13 @@ TEST_F(CliTest, CertifyAcceptsACompleteSetAndRejectsIncompleteOrDuplicatedOnes) 
   const std::string twice = Write("twice.csv", *solutions + first_row);
   const std::string common =
       " --system " + out + "/system.yaml --parameters " + out + "/parameters.csv";
-  const CommandResult incomplete = RunSynth("certify" + common + " --solutions " + missing);
-  EXPECT_EQ(incomplete.exit_code, 3) << incomplete.output;
-  EXPECT_NE(incomplete.output.find("trace test: FAILED"), std::string::npos) << incomplete.output;
+  // A set one short fails wherever it is tested: moving it keeps it one short.
+  for (const char* where : {"random", "task"}) {
+    const CommandResult incomplete =
+        RunSynth("certify" + common + " --solutions " + missing + " --trace-at " + where);
+    EXPECT_EQ(incomplete.exit_code, 3) << incomplete.output;
+    EXPECT_NE(incomplete.output.find("trace test: FAILED"), std::string::npos) << incomplete.output;
+  }
   const CommandResult duplicated = RunSynth("certify" + common + " --solutions " + twice);
   EXPECT_EQ(duplicated.exit_code, 2) << duplicated.output;
   EXPECT_NE(duplicated.output.find("duplicates row 1"), std::string::npos) << duplicated.output;

@@ -118,6 +118,8 @@ TEST(WarmStart, SecondTaskOfTheSameShapeIsWarmStartedAndGivesTheColdLinkages) {
   const nlohmann::json cold_summary = ReadSummary(dir / "first");
   EXPECT_EQ(cold_summary["warm_start"]["used"], false);
   EXPECT_EQ(cold_summary["cache_store"]["written"], true);
+  // The test ran at a random complex point, where the cache then stores the set.
+  EXPECT_EQ(cold_summary["trace_test"]["point"], "random");
   const std::vector<fs::path> files = CacheFiles(cache);
   ASSERT_EQ(files.size(), 1u);
   EXPECT_TRUE(files[0].filename().string().starts_with("fourbar-"));

@@ -78,33 +78,34 @@ int RunCertify(CertifyArgs& args) {
     }
     distinct.InsertClass((*points)[i], *parameters);
   }
-  TraceTestOptions options;
-  std::string why;
-  if (!args.certify.ToOptions(system, args.flags, 0, &options, &why)) {
-    std::fprintf(stderr, "%s\n", why.c_str());
-    return kExitBadInput;
+  {
+    TraceTestOptions options;
+    std::string why;
+    if (!args.certify.ToOptions(system, args.flags, 0, &options, &why)) {
+      std::fprintf(stderr, "%s\n", why.c_str());
+      return kExitBadInput;
+    }
   }
   const Evaluator evaluator(system);
   CertifyOptions krawczyk_options;
   krawczyk_options.threads = args.flags.threads;
-  const CertifySummary krawczyk =
-      CertifySolutions(evaluator, *points, *parameters, krawczyk_options);
-  const TraceTestResult trace =
-      RunTraceTest(system, *parameters, *points, options,
-                   args.quiet ? MonodromyCallbacks{} : OtherSolutionsProgress(), &InterruptFlag());
+  CertificationResult result;
+  result.requested = true;
+  result.rounds = 1;
+  result.krawczyk = CertifySolutions(evaluator, *points, *parameters, krawczyk_options);
+  const CertifySummary& krawczyk = result.krawczyk;
+  RunTraceTestFor(system, {}, distinct, *parameters, args.flags, args.certify, 0, !args.quiet,
+                  &result);
+  const TraceTestResult& trace = result.trace;
   std::printf(
       "trace test: %s, residual %.3g, %lld solutions, %lld other solutions, direction %s, form "
-      "%s%s%s\n",
+      "%s, at the %s%s%s\n",
       trace.passed ? "passed" : "FAILED", trace.residual, static_cast<long long>(trace.solutions),
       static_cast<long long>(trace.other_solutions), trace.direction.c_str(), trace.form.c_str(),
-      trace.message.empty() ? "" : "; ", trace.message.c_str());
+      result.point == "random" ? "random point" : "task", trace.message.empty() ? "" : "; ",
+      trace.message.c_str());
   std::printf("%s\n", krawczyk.BriefReport().c_str());
   if (!args.directory.empty()) {
-    CertificationResult result;
-    result.requested = true;
-    result.trace = trace;
-    result.rounds = 1;
-    result.krawczyk = krawczyk;
     nlohmann::json certificate;
     AddCertification(args.directory, result, certificate);
     WriteOutput(args.directory, "certificate.json", certificate.dump(2) + "\n");
@@ -134,6 +135,10 @@ Command RegisterCertify(CLI::App& app) {
   sub->add_option("--trace-stale-loops", args->certify.other_stale_loops,
                   "The search for W' stops after N loops without a new point")
       ->check(CLI::PositiveNumber);
+  sub->add_option("--trace-at", args->certify.point,
+                  "Where the test runs: 'random' (the set moved to a random complex point) or "
+                  "'task'")
+      ->check(CLI::IsMember({"random", "task"}));
   sub->add_flag("--quiet", args->quiet, "No progress of the search for the other solutions W'");
   args->flags.quiet = true;
   return [args, sub]() { return sub->parsed() ? RunCertify(*args) : -1; };

@@ -76,17 +76,6 @@ CacheUse CacheFor(const CacheFlags& flags, const MechanismSetup& setup) {
   return use;
 }
 
-ParameterHomotopyOptions HomotopyOptions(const MonodromyFlags& flags) {
-  const MonodromyOptions monodromy = flags.ToOptions();
-  ParameterHomotopyOptions options;
-  options.threads = flags.threads;
-  options.max_condition = monodromy.max_condition;
-  options.tolerance = monodromy.tolerance;
-  options.seed = flags.seed;
-  options.tracker = monodromy.tracker;
-  return options;
-}
-
 // The warm start: the cached set tracked from its point p_c to the task. On success the solver
 // holds the set at the task (as if monodromy had found it, with no loops) and `result` says so;
 // otherwise use->warm_message says why and the caller runs monodromy.
@@ -131,7 +120,7 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   InstallInterruptHandler();
   const ParameterHomotopyResult homotopy =
       TrackParameterHomotopy(system, setup.symmetries, entry->representatives, entry->parameters,
-                             setup.target, HomotopyOptions(flags), &InterruptFlag());
+                             setup.target, HomotopyOptionsFor(flags), &InterruptFlag());
   const ParameterHomotopySummary& h = homotopy.summary;
   use->warm_paths = h.paths;
   use->warm_failed = h.failed + h.coincident;
@@ -170,46 +159,53 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   return true;
 }
 
-// After a passed trace test: moves the set to a fresh random complex point p_c and writes it
-// to the cache.
+// After a passed trace test: writes the set to the cache at a random complex point p_c: the
+// point where the test ran when it ran at one, else a fresh one the set is moved to.
 void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
-                  const MonodromyFlags& flags, CacheUse* use) {
+                  const MonodromyFlags& flags, const CertificationResult& certification,
+                  CacheUse* use) {
   const SolutionSet& set = solver.solutions();
   if (use->warm_used && set.num_points() == use->warm_points) {
     use->store_message = "the cache entry is up to date";
     return;
   }
-  const VectorXc& base = solver.base_parameters();
-  const int m = static_cast<int>(base.size());
-  const MonodromyOptions monodromy = flags.ToOptions();
-  const double rms = m > 0 ? base.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
-  const double floor = std::max(monodromy.loop_scale_floor * rms, 1e-12);
-  RandomStream rng(flags.seed, kCachePointStream);
-  VectorXc point(m);
-  for (int i = 0; i < m; ++i) point[i] = std::max(std::abs(base[i]), floor) * rng.ComplexNormal();
-
-  std::vector<VectorXc> representatives;
-  for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
-  const ParameterHomotopyResult homotopy =
-      TrackParameterHomotopy(setup.system, setup.symmetries, representatives, base, point,
-                             HomotopyOptions(flags), &InterruptFlag());
-  const ParameterHomotopySummary& h = homotopy.summary;
-  if (!h.succeeded() || h.points != set.num_points()) {
-    use->store_message = h.succeeded() ? "the moved set holds " + std::to_string(h.points) +
-                                             " points, not " + std::to_string(set.num_points())
-                                       : h.message;
-    std::fprintf(stderr, "not cached: moving the solutions to the cache point failed: %s\n",
-                 use->store_message.c_str());
-    return;
+  VectorXc point;
+  const SolutionSet* moved = nullptr;
+  std::optional<SolutionSet> fresh;
+  double move_seconds = 0;
+  if (certification.moved) {
+    point = certification.moved_parameters;
+    moved = &*certification.moved;
+    move_seconds = certification.move.wall_seconds;
+  } else {
+    const VectorXc& base = solver.base_parameters();
+    point = RandomComplexPoint(base, flags, flags.seed, kCachePointStream);
+    std::vector<VectorXc> representatives;
+    for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
+    ParameterHomotopyResult homotopy =
+        TrackParameterHomotopy(setup.system, setup.symmetries, representatives, base, point,
+                               HomotopyOptionsFor(flags), &InterruptFlag());
+    const ParameterHomotopySummary& h = homotopy.summary;
+    if (!h.succeeded() || h.points != set.num_points()) {
+      use->store_message = h.succeeded() ? "the moved set holds " + std::to_string(h.points) +
+                                               " points, not " + std::to_string(set.num_points())
+                                         : h.message;
+      std::fprintf(stderr, "not cached: moving the solutions to the cache point failed: %s\n",
+                   use->store_message.c_str());
+      return;
+    }
+    fresh = std::move(homotopy.solutions);
+    moved = &*fresh;
+    move_seconds = h.wall_seconds;
   }
   SolutionCacheEntry entry;
   entry.command = setup.command;
   entry.identity = SystemIdentity(setup.system, setup.symmetries);
   entry.parameters = point;
-  for (int c = 0; c < homotopy.solutions->num_classes(); ++c) {
-    entry.representatives.push_back(homotopy.solutions->representative(c));
+  for (int c = 0; c < moved->num_classes(); ++c) {
+    entry.representatives.push_back(moved->representative(c));
   }
-  entry.points = homotopy.solutions->num_points();
+  entry.points = moved->num_points();
   std::string error;
   if (!WriteSolutionCache(use->path, entry, &error)) {
     use->store_message = error;
@@ -219,7 +215,7 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
   use->stored = true;
   if (!flags.quiet) {
     std::fprintf(stderr, "cached %lld solutions in %s (%.3g s)\n",
-                 static_cast<long long>(entry.points), use->path.c_str(), h.wall_seconds);
+                 static_cast<long long>(entry.points), use->path.c_str(), move_seconds);
   }
 }
 
@@ -234,7 +230,7 @@ int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver&
       inherited ? CertifyInherited(solver, flags, cache.path)
                 : CertifyIfRequested(solver, flags, certify, dir, result);
   if (certification.requested && certification.trace.passed && !cache.path.empty()) {
-    StoreInCache(setup, solver, flags, &cache);
+    StoreInCache(setup, solver, flags, certification, &cache);
   } else if (cache.store_message.empty()) {
     cache.store_message = "not certified (the cache holds only sets that passed the trace test)";
   }

@@ -2,6 +2,7 @@
 
 #include "src/cli/run_support.h"
 #include "src/core/parallel_for.h"
+#include "src/core/random.h"
 #include "src/io/checkpoint.h"
 #include "src/io/run_files.h"
 #include "src/io/solution_cache.h"
@@ -21,8 +22,13 @@ void MonodromyFlags::AddTo(CLI::App& app) {
   app.add_option("--seed", seed, "Seed of every random choice (same seed, same result)");
   app.add_option("--threads", threads, "Worker threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--stale-loops", stale_loops, "Stop after K loops in a row with nothing new")
+  app.add_option("--stale-loops", stale_loops,
+                 "Stop after at least K loops in a row with nothing new (see --stale-bound)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--stale-bound", stale_bound,
+                 "...and once those loops would have missed a remaining solution with "
+                 "probability at most B (0 = K loops alone)")
+      ->check(CLI::Range(0.0, 0.999999));
   app.add_option("--target-count", target_count, "Stop once K solutions (points) are known")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--coverage", coverage,
@@ -82,6 +88,7 @@ nlohmann::json MonodromyFlags::ToJson() const {
   return {{"seed", seed},
           {"threads", threads},
           {"stale_loops", stale_loops},
+          {"stale_bound", stale_bound},
           {"target_count", target_count},
           {"coverage", coverage},
           {"time_limit", time_limit},
@@ -94,6 +101,7 @@ MonodromyFlags MonodromyFlags::FromJson(const nlohmann::json& json) {
   flags.seed = json.value("seed", flags.seed);
   flags.threads = json.value("threads", flags.threads);
   flags.stale_loops = json.value("stale_loops", flags.stale_loops);
+  flags.stale_bound = json.value("stale_bound", 0.0);  // runs from before the bound: none
   flags.target_count = json.value("target_count", flags.target_count);
   flags.coverage = json.value("coverage", flags.coverage);
   flags.time_limit = json.value("time_limit", flags.time_limit);
@@ -107,6 +115,7 @@ MonodromyOptions MonodromyFlags::ToOptions() const {
   options.seed = seed;
   options.threads = threads;
   options.stale_loops = stale_loops;
+  options.stale_miss_bound = stale_bound;
   options.target_count = target_count;
   options.time_limit_seconds = time_limit;
   // AddTo checks the name; a run.json edited by hand falls back to auto.
@@ -364,6 +373,10 @@ void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
   app.add_option("--trace-stale-loops", other_stale_loops,
                  "The trace test's search for W' stops after N loops without a new point")
       ->check(CLI::PositiveNumber);
+  app.add_option("--trace-at", point,
+                 "Where the trace test runs: 'random' (the set moved to a random complex point) "
+                 "or 'task'")
+      ->check(CLI::IsMember({"random", "task"}));
 }
 
 nlohmann::json CertifyFlags::ToJson() const {
@@ -372,7 +385,8 @@ nlohmann::json CertifyFlags::ToJson() const {
           {"direction", direction},
           {"form", form},
           {"other_stale_loops", other_stale_loops},
-          {"test_warm_start", test_warm_start}};
+          {"test_warm_start", test_warm_start},
+          {"point", point}};
 }
 
 CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on) {
@@ -383,6 +397,7 @@ CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on)
   flags.form = json.value("form", std::string());
   flags.other_stale_loops = json.value("other_stale_loops", flags.other_stale_loops);
   flags.test_warm_start = json.value("test_warm_start", flags.test_warm_start);
+  flags.point = json.value("point", flags.point);
   return flags;
 }
 
@@ -447,29 +462,103 @@ CertifySummary CertifyPoints(const MonodromySolver& solver, const MonodromyFlags
 
 }  // namespace
 
+ParameterHomotopyOptions HomotopyOptionsFor(const MonodromyFlags& flags) {
+  const MonodromyOptions monodromy = flags.ToOptions();
+  ParameterHomotopyOptions options;
+  options.threads = flags.threads;
+  options.max_condition = monodromy.max_condition;
+  options.tolerance = monodromy.tolerance;
+  options.seed = flags.seed;
+  options.tracker = monodromy.tracker;
+  return options;
+}
+
+VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, std::uint64_t seed,
+                            std::uint64_t stream) {
+  const int m = static_cast<int>(base.size());
+  const double rms = m > 0 ? base.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
+  const double floor = std::max(flags.ToOptions().loop_scale_floor * rms, 1e-12);
+  RandomStream rng(seed, stream);
+  VectorXc point(m);
+  for (int i = 0; i < m; ++i) point[i] = std::max(std::abs(base[i]), floor) * rng.ComplexNormal();
+  return point;
+}
+
+namespace {
+// Random stream of the trace test's random point (one point per round).
+constexpr std::uint64_t kTracePointStream = 0x7ace9;
+}  // namespace
+
+void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                     const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
+                     const CertifyFlags& certify, int round, bool progress,
+                     CertificationResult* out) {
+  out->point.clear();  // stays empty when the options are invalid
+  out->move = {};
+  out->move_message.clear();
+  out->moved.reset();
+  out->moved_parameters = base;
+  TraceTestOptions options;
+  std::string why;
+  if (!certify.ToOptions(system, flags, round, &options, &why)) {
+    out->trace = {};
+    out->trace.message = why;
+    return;
+  }
+  out->point = "task";
+  if (certify.point == "random") {
+    const VectorXc point = RandomComplexPoint(
+        base, flags, flags.seed * 1000 + static_cast<std::uint64_t>(round), kTracePointStream);
+    std::vector<VectorXc> representatives;
+    for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
+    ParameterHomotopyResult homotopy =
+        TrackParameterHomotopy(system, symmetries, representatives, base, point,
+                               HomotopyOptionsFor(flags), &InterruptFlag());
+    out->move = homotopy.summary;
+    if (homotopy.summary.succeeded() && homotopy.summary.points == set.num_points()) {
+      out->point = "random";
+      out->moved_parameters = point;
+      out->moved = std::move(homotopy.solutions);
+      if (progress) {
+        std::fprintf(stderr,
+                     "trace test (round %d): moved the set to a random complex point (%.3g s)\n",
+                     round + 1, homotopy.summary.wall_seconds);
+      }
+    } else {
+      out->move_message = homotopy.summary.succeeded()
+                              ? "the moved set holds " + std::to_string(homotopy.summary.points) +
+                                    " points, not " + std::to_string(set.num_points())
+                              : homotopy.summary.message;
+      if (progress) {
+        std::fprintf(stderr,
+                     "trace test (round %d): moving the set to a random complex point failed (%s); "
+                     "testing at the task\n",
+                     round + 1, out->move_message.c_str());
+      }
+    }
+  }
+  const SolutionSet& tested = out->moved ? *out->moved : set;
+  std::vector<VectorXc> points;
+  for (int i = 0; i < tested.num_points(); ++i) points.push_back(tested.point(i));
+  if (progress) {
+    std::fprintf(stderr, "trace test (round %d): %zu solutions, searching the other solutions W'\n",
+                 round + 1, points.size());
+  }
+  out->trace =
+      RunTraceTest(system, out->moved_parameters, points, options,
+                   progress ? OtherSolutionsProgress() : MonodromyCallbacks{}, &InterruptFlag());
+  out->trace.paths_tracked += out->move.paths + out->move.retracked + out->move.detours;
+}
+
 CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& flags,
                                const CertifyFlags& certify, const std::string& directory,
                                MonodromyRunResult& result) {
   CertificationResult out;
   out.requested = true;
   while (true) {
-    TraceTestOptions options;
-    std::string why;
-    if (!certify.ToOptions(solver.system(), flags, out.rounds, &options, &why)) {
-      out.trace.message = why;
-      return out;
-    }
-    std::vector<VectorXc> points;
-    const SolutionSet& set = solver.solutions();
-    for (int i = 0; i < set.num_points(); ++i) points.push_back(set.point(i));
-    if (!flags.quiet) {
-      std::fprintf(stderr,
-                   "trace test (round %d): %zu solutions, searching the other solutions W'\n",
-                   out.rounds + 1, points.size());
-    }
-    out.trace = RunTraceTest(solver.system(), solver.base_parameters(), points, options,
-                             flags.quiet ? MonodromyCallbacks{} : OtherSolutionsProgress(),
-                             &InterruptFlag());
+    RunTraceTestFor(solver.system(), solver.symmetries(), solver.solutions(),
+                    solver.base_parameters(), flags, certify, out.rounds, !flags.quiet, &out);
+    if (out.point.empty()) return out;  // invalid --trace-direction or --trace-form
     ++out.rounds;
     if (!flags.quiet) {
       std::fprintf(stderr, "trace test (round %d): %s, residual %.3g, %lld other solutions%s%s\n",
@@ -526,8 +615,11 @@ void AddCertification(const std::string& directory, const CertificationResult& c
                           {"rounds", c.rounds},
                           {"paths_tracked", c.trace.paths_tracked},
                           {"pencil_retries", c.trace.pencil_retries},
+                          {"other_extra_looks", c.trace.other_extra_looks},
                           {"path_failures", c.trace.path_failures}};
   if (!c.trace.message.empty()) trace["message"] = c.trace.message;
+  if (!c.point.empty()) trace["point"] = c.point;
+  if (!c.move_message.empty()) trace["move_message"] = c.move_message;
   if (c.inherited) {
     // Complete without a test of its own: "passed" says the set is certified complete.
     trace["passed"] = true;

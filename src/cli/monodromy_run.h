@@ -7,6 +7,7 @@
 #include "src/parallel/cluster.h"
 #include "src/solver/certify.h"
 #include "src/solver/monodromy.h"
+#include "src/solver/parameter_homotopy.h"
 #include "src/solver/system.h"
 #include "src/solver/trace_test.h"
 
@@ -24,7 +25,13 @@ namespace synth::cli {
 struct MonodromyFlags {
   std::uint64_t seed = 1;
   int threads = 0;
+  // Stop after at least stale_loops loops in a row with nothing new, once they bound the chance
+  // of a missed class by stale_bound (MonodromyOptions::stale_miss_bound). The bound assumes
+  // that a loop permutes the solutions like a random permutation, which large problems show
+  // (recaptures as the capture-recapture model predicts) and small ones need not: a loop
+  // around few branch points moves few solutions. So the count stays the main rule.
   int stale_loops = 5;
+  double stale_bound = 1e-3;
   std::int64_t target_count = 0;
   double coverage = 0;
   double time_limit = 0;
@@ -51,12 +58,19 @@ struct CertifyFlags {
   int rounds = 3;
   std::string direction;  // comma-separated parameter names; empty = all parameters
   std::string form;       // variable name; empty = a random linear form
-  // The W' search stops after this many loops without a new point. One is enough: a W' that
-  // is still incomplete makes the test fail (never pass), and the next round searches again.
+  // The W' search stops after this many loops without a new point (and, as the main run,
+  // once they bound the chance of a missed point by --stale-bound). One is enough for a large
+  // W': a W' that is still incomplete makes the test fail (never pass), and the next round
+  // searches again.
   int other_stale_loops = 1;
   // Run the trace test on a warm-started set as well (its completeness already follows from
   // the certified cache entry; see docs/warm-start.md).
   bool test_warm_start = false;
+  // Where the trace test runs: "random" moves the set by a parameter homotopy to a random
+  // complex point and tests it there (a task with real data can have solutions of huge norm
+  // that the test's pencil loses; at a random point they are of moderate size), falling back to
+  // the task when the move fails; "task" tests at the task itself.
+  std::string point = "random";
 
   void AddTo(CLI::App& app, bool default_on);
   nlohmann::json ToJson() const;
@@ -78,7 +92,33 @@ struct CertificationResult {
   TraceTestResult trace;
   int rounds = 0;
   CertifySummary krawczyk;
+  // Where the (last) test ran: "task", or "random" with the set moved there (the moved set, at
+  // moved_parameters; the solution cache stores it).
+  std::string point;
+  std::string move_message;  // why a requested move to a random point was not made
+  ParameterHomotopySummary move;
+  VectorXc moved_parameters;
+  std::optional<SolutionSet> moved;
 };
+
+// The parameter homotopy options of the run's flags (threads, condition cap, tracker).
+ParameterHomotopyOptions HomotopyOptionsFor(const MonodromyFlags& flags);
+
+// A random complex point near p*: each coordinate |p*_i| (floored at the monodromy loop floor
+// times the root-mean-square of p*) times a complex normal, as monodromy's loop points.
+VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, std::uint64_t seed,
+                            std::uint64_t stream);
+
+// The trace test of `set` (solutions at `base`) for round `round`, at the task or at a random
+// complex point as certify.point says. With "random", the set's class representatives are
+// moved by a parameter homotopy; when every endpoint is a distinct regular solution and the
+// orbits hold the set's count, the test runs on the moved set. A pass there certifies the set at
+// the task too: the random fibre then has exactly that many points, and no fibre has more
+// isolated regular solutions (Morgan & Sommese 1989). Fills trace, point, move and moved.
+void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                     const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
+                     const CertifyFlags& certify, int round, bool progress,
+                     CertificationResult* out);
 
 // Runs the trace test on the solver's solution set; while it fails and rounds remain,
 // continues monodromy (resetting the stale count) and tests again. Then certifies every

@@ -67,6 +67,9 @@ bool MonodromyOptions::Validate(std::string* why) const {
   };
   if (threads < 0) return fail("threads must be >= 0 (0 = all cores)");
   if (stale_loops < 1) return fail("stale_loops must be >= 1");
+  if (!(stale_miss_bound >= 0 && stale_miss_bound < 1)) {
+    return fail("stale_miss_bound must be in [0, 1)");
+  }
   if (target_count < 0) return fail("target_count must be >= 0");
   if (time_limit_seconds < 0) return fail("time_limit_seconds must be >= 0");
   if (max_loops < 1) return fail("max_loops must be >= 1");
@@ -116,6 +119,21 @@ MonodromySolver::MonodromySolver(const PolynomialSystem& system,
                                  std::vector<SymmetryMap> symmetries, MonodromyOptions options)
     : system_(system), symmetries_(std::move(symmetries)), options_(options), evaluator_(system_) {
   options_.tracker.max_condition = options_.max_condition;
+}
+
+bool MonodromySolver::StaleLoopsSuffice() const {
+  if (stale_ < options_.stale_loops) return false;
+  if (options_.stale_miss_bound <= 0) return true;
+  // A state handed in as finished (a warm start) has stale loops without records.
+  if (stale_ > static_cast<int>(loops_.size())) return true;
+  double miss = 1.0;
+  for (int k = 1; k <= stale_; ++k) {
+    const LoopRecord& r = loops_[loops_.size() - static_cast<std::size_t>(k)];
+    const double known = static_cast<double>(r.known_after);
+    const double unseen = static_cast<double>(r.failed + (r.known_after - r.started) + 1);
+    miss *= std::min(1.0, unseen / (known + 1.0));
+  }
+  return miss <= options_.stale_miss_bound;
 }
 
 MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
@@ -314,7 +332,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     if (options_.target_count > 0 && solutions_->num_points() >= options_.target_count) {
       return finish(MonodromyTermination::kTargetCount);
     }
-    if (stale_ >= options_.stale_loops) return finish(MonodromyTermination::kStaleLoops);
+    if (StaleLoopsSuffice()) return finish(MonodromyTermination::kStaleLoops);
     if (static_cast<int>(loops_.size()) >= options_.max_loops) {
       return finish(MonodromyTermination::kMaxLoops);
     }

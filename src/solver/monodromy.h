@@ -49,8 +49,16 @@ struct MonodromyOptions {
   std::uint64_t seed = 1;
   // Worker threads; 0 means all hardware threads.
   int threads = 0;
-  // Stop after this many consecutive loops that found nothing new.
+  // Stop after this many consecutive loops that found nothing new (see stale_miss_bound).
   int stale_loops = 5;
+  // With b > 0, the trailing stale loops stop the run only once they make a missed class
+  // unlikely. Under the model of a loop as a random permutation of the classes (the model of
+  // the capture-recapture estimates), a loop that tracks S of the K known classes, f of its
+  // paths failing, finds nothing while one class is still missing with probability
+  // (f + K − S + 1)/(K + 1) (the missing class's preimage is untracked, failed, or itself), and
+  // less when more are missing. The run stops when the product of these over the trailing
+  // stale loops is at most b (and at least stale_loops of them ran). 0 = stale_loops alone.
+  double stale_miss_bound = 0;
   // Stop once this many points (classes × orbits) are known; 0 = no target.
   std::int64_t target_count = 0;
   // Wall-clock limit in seconds; 0 = none.
@@ -217,6 +225,7 @@ class MonodromySolver {
   const VectorXc& base_parameters() const { return base_; }
   const Evaluator& evaluator() const { return evaluator_; }
   const PolynomialSystem& system() const { return system_; }
+  const std::vector<SymmetryMap>& symmetries() const { return symmetries_; }
   MonodromyState State() const;
   // The state between passes, in place (see MonodromyStateView).
   MonodromyStateView View() const;
@@ -230,6 +239,8 @@ class MonodromySolver {
     VectorXc p1, p2;
   };
   Loop MakeLoop(int loop_index) const;
+  // The trailing stale loops are enough to stop (stale_loops and stale_miss_bound).
+  bool StaleLoopsSuffice() const;
   MonodromySummary Run(const MonodromyCallbacks& callbacks, const std::atomic<bool>* interrupt);
 
   PolynomialSystem system_;

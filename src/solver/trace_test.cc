@@ -16,6 +16,10 @@ bool TraceTestOptions::Validate(std::string* why) const {
     if (why) *why = "pass_threshold must be in (0, 1)";
     return false;
   }
+  if (other_extra_looks < 0) {
+    if (why) *why = "other_extra_looks must be >= 0";
+    return false;
+  }
   return monodromy.Validate(why);
 }
 
@@ -131,14 +135,11 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   MonodromySolver other_solver(other, {}, options.monodromy);
   result.other_monodromy =
       other_solver.Solve(other_base, {*other_start}, other_callbacks, interrupt);
-  result.paths_tracked += result.other_monodromy.paths_tracked;
-  result.path_failures += result.other_monodromy.path_failures;
   if (result.other_monodromy.termination == MonodromyTermination::kInterrupted) {
     result.message = "interrupted";
+    result.paths_tracked += result.other_monodromy.paths_tracked;
     return result;
   }
-  const SolutionSet& other_set = other_solver.solutions();
-  result.other_solutions = other_set.num_points();
 
   // The pencil G(x, λ; t) = [F(x; p* + λ v); ℓ(x)·λ + t].
   PolynomialSystem pencil;
@@ -154,13 +155,11 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   const Evaluator pencil_evaluator(pencil);
 
   std::vector<VectorXc> points;
-  points.reserve(solutions.size() + static_cast<std::size_t>(other_set.num_points()));
   for (const VectorXc& w : solutions) {
     VectorXc lifted(n + 1);
     lifted << w, Complex(0.0);
     points.push_back(lifted);
   }
-  for (int i = 0; i < other_set.num_points(); ++i) points.push_back(other_set.point(i));
 
   const Complex t1 = 0.5 * rng.ComplexNormal();
   const Complex t2 = 0.5 * rng.ComplexNormal();
@@ -174,9 +173,8 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   constexpr int kDetours = 8;
   std::vector<Complex> detours;
   for (int d = 0; d < kDetours; ++d) detours.push_back(0.5 * rng.ComplexNormal());
-  const int count = static_cast<int>(points.size());
-  std::vector<VectorXc> at1(points.size()), at2(points.size());
-  std::vector<char> ok(points.size(), 0);
+  std::vector<VectorXc> at1, at2;
+  std::vector<char> ok;
   const int threads = ResolveThreads(options.monodromy.threads);
   std::vector<std::unique_ptr<Tracker>> trackers, strict_trackers;
   for (int t = 0; t < threads; ++t) {
@@ -185,75 +183,126 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
         std::make_unique<Tracker>(pencil_evaluator, options.monodromy.tracker.Stricter()));
   }
   std::atomic<std::int64_t> retried{0};
-  ParallelFor(count, threads, [&](int t, int i) {
-    Tracker& tracker = *trackers[static_cast<std::size_t>(t)];
-    Tracker& strict = *strict_trackers[static_cast<std::size_t>(t)];
-    const std::size_t k = static_cast<std::size_t>(i);
-    PathResult r1 = tracker.Track(points[k], t0v, t1v);
-    PathResult r2 = tracker.Track(points[k], t0v, t2v);
-    for (PathResult* r : {&r1, &r2}) {
-      if (r->status == PathStatus::kSuccess) continue;
-      ++retried;
-      const VectorXc& end = r == &r1 ? t1v : t2v;
-      *r = strict.Track(points[k], t0v, end);
-      for (int detour = 0; detour < kDetours && r->status != PathStatus::kSuccess; ++detour) {
-        VectorXc mid(1);
-        mid[0] = detours[static_cast<std::size_t>(detour)];
-        PathResult first = strict.Track(points[k], t0v, mid);
-        if (first.status != PathStatus::kSuccess) continue;
-        *r = strict.Track(first.x, mid, end);
+  std::int64_t pencil_paths = 0;
+  // Tracks the pencil paths of points[begin, end) to t1 and t2.
+  auto track_pencil = [&](std::size_t begin) {
+    const std::size_t end = points.size();
+    at1.resize(end);
+    at2.resize(end);
+    ok.resize(end, 0);
+    ParallelFor(static_cast<int>(end - begin), threads, [&](int t, int i) {
+      Tracker& tracker = *trackers[static_cast<std::size_t>(t)];
+      Tracker& strict = *strict_trackers[static_cast<std::size_t>(t)];
+      const std::size_t k = begin + static_cast<std::size_t>(i);
+      PathResult r1 = tracker.Track(points[k], t0v, t1v);
+      PathResult r2 = tracker.Track(points[k], t0v, t2v);
+      for (PathResult* r : {&r1, &r2}) {
+        if (r->status == PathStatus::kSuccess) continue;
+        ++retried;
+        const VectorXc& target = r == &r1 ? t1v : t2v;
+        *r = strict.Track(points[k], t0v, target);
+        for (int detour = 0; detour < kDetours && r->status != PathStatus::kSuccess; ++detour) {
+          VectorXc mid(1);
+          mid[0] = detours[static_cast<std::size_t>(detour)];
+          PathResult first = strict.Track(points[k], t0v, mid);
+          if (first.status != PathStatus::kSuccess) continue;
+          *r = strict.Track(first.x, mid, target);
+        }
       }
+      if (r1.status == PathStatus::kSuccess && r2.status == PathStatus::kSuccess) {
+        at1[k] = r1.x;
+        at2[k] = r2.x;
+        ok[k] = 1;
+      }
+    });
+    pencil_paths += 2 * static_cast<std::int64_t>(end - begin);
+  };
+  // Appends the points of W′ not yet in `points` (the set only grows, in insertion order).
+  auto add_other_points = [&]() {
+    const SolutionSet& other_set = other_solver.solutions();
+    const std::size_t have = points.size() - solutions.size();
+    for (int i = static_cast<int>(have); i < other_set.num_points(); ++i) {
+      points.push_back(other_set.point(i));
     }
-    if (r1.status == PathStatus::kSuccess && r2.status == PathStatus::kSuccess) {
-      at1[k] = r1.x;
-      at2[k] = r2.x;
-      ok[k] = 1;
-    }
-  });
-  result.pencil_retries = retried.load();
-  result.paths_tracked += 2 * count;
+  };
+  add_other_points();
+  track_pencil(0);
+
   std::int64_t jumps = 0;
   std::int64_t pencil_failures = 0;
-  VectorXc sum0 = VectorXc::Zero(n + 1), sum1 = sum0, sum2 = sum0;
-  double size = 0;
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    if (!ok[k]) {
-      ++pencil_failures;
-      continue;
+  // Evaluates the test on every point tracked so far.
+  auto evaluate = [&]() {
+    jumps = 0;
+    pencil_failures = 0;
+    VectorXc sum0 = VectorXc::Zero(n + 1), sum1 = sum0, sum2 = sum0;
+    double size = 0;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      if (!ok[k]) {
+        ++pencil_failures;
+        continue;
+      }
+      sum0 += points[k];
+      sum1 += at1[k];
+      sum2 += at2[k];
+      size += std::max({points[k].norm(), at1[k].norm(), at2[k].norm()});
     }
-    sum0 += points[k];
-    sum1 += at1[k];
-    sum2 += at2[k];
-    size += std::max({points[k].norm(), at1[k].norm(), at2[k].norm()});
-  }
-  // Endpoints of one fibre must be distinct; a collision means a path jumped.
-  for (const std::vector<VectorXc>* fibre : {&at1, &at2}) {
-    std::vector<std::pair<double, std::size_t>> keys;
-    const VectorXc direction = RandomStream(options.seed, 0x5ee).ComplexNormalVector(n + 1);
-    for (std::size_t k = 0; k < fibre->size(); ++k) {
-      if (ok[k]) keys.emplace_back((direction.transpose() * (*fibre)[k])(0).real(), k);
-    }
-    std::sort(keys.begin(), keys.end());
-    for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
-      for (std::size_t j = i + 1; j < keys.size(); ++j) {
-        const VectorXc& u = (*fibre)[keys[i].second];
-        const VectorXc& w = (*fibre)[keys[j].second];
-        const double radius = 1e-8 * std::max(1.0, u.norm());
-        if (keys[j].first - keys[i].first > radius * direction.norm()) break;
-        if ((u - w).norm() <= radius) ++jumps;
+    // Endpoints of one fibre must be distinct; a collision means a path jumped.
+    for (const std::vector<VectorXc>* fibre : {&at1, &at2}) {
+      std::vector<std::pair<double, std::size_t>> keys;
+      const VectorXc direction = RandomStream(options.seed, 0x5ee).ComplexNormalVector(n + 1);
+      for (std::size_t k = 0; k < fibre->size(); ++k) {
+        if (ok[k]) keys.emplace_back((direction.transpose() * (*fibre)[k])(0).real(), k);
+      }
+      std::sort(keys.begin(), keys.end());
+      for (std::size_t i = 0; i + 1 < keys.size(); ++i) {
+        for (std::size_t j = i + 1; j < keys.size(); ++j) {
+          const VectorXc& u = (*fibre)[keys[i].second];
+          const VectorXc& w = (*fibre)[keys[j].second];
+          const double radius = 1e-8 * std::max(1.0, u.norm());
+          if (keys[j].first - keys[i].first > radius * direction.norm()) break;
+          if ((u - w).norm() <= radius) ++jumps;
+        }
       }
     }
+    const VectorXc defect = (sum2 - sum0) - (t2 / t1) * (sum1 - sum0);
+    result.residual = defect.norm() / std::max(size, 1e-300);
+    result.passed = pencil_failures == 0 && jumps == 0 && result.residual < options.pass_threshold;
+  };
+  evaluate();
+
+  // A failing test whose paths all behaved says W or W′ is incomplete. The W′ search stopped on
+  // odds, not proof, and looking further costs only its own loops and the pencil paths of the
+  // points it adds, while the alternative is a failed certificate: search W′ again (as many
+  // stale loops again) up to other_extra_looks times, and test again whenever it grew.
+  for (int look = 0; look < options.other_extra_looks && !result.passed && pencil_failures == 0 &&
+                     jumps == 0 && !(interrupt && interrupt->load());
+       ++look) {
+    MonodromyState state = other_solver.State();
+    state.stale = 0;
+    result.other_monodromy = other_solver.Resume(state, other_callbacks, interrupt);
+    ++result.other_extra_looks;
+    if (result.other_monodromy.termination == MonodromyTermination::kInterrupted) break;
+    const std::size_t before = points.size();
+    add_other_points();
+    if (points.size() == before) continue;  // nothing new (yet): W may be incomplete
+    track_pencil(before);
+    evaluate();
   }
+
+  result.other_solutions = static_cast<std::int64_t>(points.size() - solutions.size());
+  result.paths_tracked += result.other_monodromy.paths_tracked + pencil_paths;
+  result.path_failures += result.other_monodromy.path_failures + pencil_failures;
+  result.pencil_retries = retried.load();
+  result.performed = true;
   if (jumps > 0) {
     result.message = std::to_string(jumps) + " pencil endpoints coincide (path jumping)";
   }
-  result.performed = true;
-  const VectorXc defect = (sum2 - sum0) - (t2 / t1) * (sum1 - sum0);
-  result.residual = defect.norm() / std::max(size, 1e-300);
-  result.path_failures += pencil_failures;
-  result.passed = pencil_failures == 0 && jumps == 0 && result.residual < options.pass_threshold;
   if (pencil_failures > 0) {
     result.message = std::to_string(pencil_failures) + " pencil paths failed";
+  }
+  if (result.other_monodromy.termination == MonodromyTermination::kInterrupted) {
+    result.message = "interrupted";
+    result.passed = false;
   }
   return result;
 }

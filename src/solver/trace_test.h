@@ -36,6 +36,10 @@ struct TraceTestOptions {
   double pass_threshold = 1e-8;
   // Monodromy for W′.
   MonodromyOptions monodromy;
+  // When the test fails although every pencil path succeeded, the W′ search continues (as
+  // many stale loops again) up to this many times; the points it adds are tracked and the test
+  // evaluated again. 0 = report the first verdict.
+  int other_extra_looks = 1;
   bool Validate(std::string* why) const;
 };
 
@@ -48,6 +52,7 @@ struct TraceTestResult {
   std::int64_t paths_tracked = 0;    // pencil paths plus W′ monodromy paths
   std::int64_t path_failures = 0;
   std::int64_t pencil_retries = 0;  // pencil paths tried again after a failure
+  int other_extra_looks = 0;        // further W′ searches after a failing verdict
   std::string direction;            // "all" or the parameter names
   std::string form;                 // "random" or the variable name
   std::string message;

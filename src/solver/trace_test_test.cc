@@ -20,7 +20,8 @@ TraceTestOptions Options(std::uint64_t seed) {
 TEST(TraceTest, CertifiesTheCompleteDenseQuadraticSet) {
   const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(6), 1);
   ASSERT_EQ(solved.solutions.size(), 64u);
-  const TraceTestResult result = RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(1));
+  const TraceTestResult result =
+      RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(1));
   EXPECT_TRUE(result.performed);
   EXPECT_TRUE(result.passed) << "residual " << result.residual << " " << result.message;
   EXPECT_LT(result.residual, 1e-10);
@@ -37,7 +38,8 @@ TEST(TraceTest, FailsWhenAnyOneSolutionIsRemoved) {
     std::vector<VectorXc> missing = solved.solutions;
     const std::size_t removed = static_cast<std::size_t>(rng.Uniform() * missing.size());
     missing.erase(missing.begin() + static_cast<std::ptrdiff_t>(removed));
-    const TraceTestResult result = RunTraceTest(solved.system, solved.parameters, missing, Options(10 + trial));
+    const TraceTestResult result =
+        RunTraceTest(solved.system, solved.parameters, missing, Options(10 + trial));
     EXPECT_FALSE(result.passed) << "trial " << trial << " residual " << result.residual;
     EXPECT_GT(result.residual, 1e-6) << "trial " << trial;
   }
@@ -46,21 +48,47 @@ TEST(TraceTest, FailsWhenAnyOneSolutionIsRemoved) {
 TEST(TraceTest, CertifiesCyclicFiveWithRandomAndOneParameterDirections) {
   const SolvedFamily solved = SolveFamilyByMonodromy(CyclicFamily(5), 3);
   ASSERT_EQ(solved.solutions.size(), 70u);
-  const TraceTestResult random = RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(3));
+  const TraceTestResult random =
+      RunTraceTest(solved.system, solved.parameters, solved.solutions, Options(3));
   EXPECT_TRUE(random.passed) << "residual " << random.residual << " " << random.message;
   TraceTestOptions one = Options(4);
   one.direction_parameters = {0};
-  const TraceTestResult single = RunTraceTest(solved.system, solved.parameters, solved.solutions, one);
+  const TraceTestResult single =
+      RunTraceTest(solved.system, solved.parameters, solved.solutions, one);
   EXPECT_TRUE(single.passed) << "residual " << single.residual << " " << single.message;
   EXPECT_EQ(single.direction, "c0");
   EXPECT_EQ(single.form, "random");
-  std::printf("cyclic-5: random direction residual %.3g (%lld others); direction c0 residual %.3g (%lld others)\n",
-              random.residual, static_cast<long long>(random.other_solutions), single.residual,
-              static_cast<long long>(single.other_solutions));
+  std::printf(
+      "cyclic-5: random direction residual %.3g (%lld others); direction c0 residual %.3g (%lld "
+      "others)\n",
+      random.residual, static_cast<long long>(random.other_solutions), single.residual,
+      static_cast<long long>(single.other_solutions));
 
   std::vector<VectorXc> missing = solved.solutions;
   missing.pop_back();
   EXPECT_FALSE(RunTraceTest(solved.system, solved.parameters, missing, one).passed);
+}
+
+// A W′ search that stops after a single loop without a new point (no bound on the odds) often
+// stops short on a small set; the further look after a failing verdict finds the rest, so a
+// complete set passes for every seed, and some seed needed the look.
+TEST(TraceTest, LooksFurtherForTheOtherSolutionsBeforeFailingACompleteSet) {
+  const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(4), 5);
+  ASSERT_EQ(solved.solutions.size(), 16u);
+  int looked = 0;
+  for (std::uint64_t seed = 1; seed <= 12; ++seed) {
+    TraceTestOptions options = Options(seed);
+    options.monodromy.stale_loops = 1;
+    options.monodromy.stale_miss_bound = 0;
+    options.other_extra_looks = 4;
+    const TraceTestResult result =
+        RunTraceTest(solved.system, solved.parameters, solved.solutions, options);
+    EXPECT_TRUE(result.passed) << "seed " << seed << " residual " << result.residual << " "
+                               << result.message;
+    EXPECT_EQ(result.other_solutions, 32) << "seed " << seed;
+    looked += result.other_extra_looks > 0 ? 1 : 0;
+  }
+  EXPECT_GT(looked, 0);
 }
 
 }  // namespace
