@@ -171,32 +171,24 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
   }
   VectorXc point;
   const SolutionSet* moved = nullptr;
-  std::optional<SolutionSet> fresh;
+  MovedSet fresh;
   double move_seconds = 0;
   if (certification.moved) {
     point = certification.moved_parameters;
     moved = &*certification.moved;
     move_seconds = certification.move.wall_seconds;
   } else {
-    const VectorXc& base = solver.base_parameters();
-    point = RandomComplexPoint(base, flags, flags.seed, kCachePointStream);
-    std::vector<VectorXc> representatives;
-    for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
-    ParameterHomotopyResult homotopy =
-        TrackParameterHomotopy(setup.system, setup.symmetries, representatives, base, point,
-                               HomotopyOptionsFor(flags), &InterruptFlag());
-    const ParameterHomotopySummary& h = homotopy.summary;
-    if (!h.succeeded() || h.points != set.num_points()) {
-      use->store_message = h.succeeded() ? "the moved set holds " + std::to_string(h.points) +
-                                               " points, not " + std::to_string(set.num_points())
-                                         : h.message;
+    point = RandomComplexPoint(solver.base_parameters(), flags, flags.seed, kCachePointStream);
+    fresh = MoveSolutionSet(setup.system, setup.symmetries, set, solver.base_parameters(), point,
+                            flags);
+    if (!fresh.set_there) {
+      use->store_message = fresh.failure;
       std::fprintf(stderr, "not cached: moving the solutions to the cache point failed: %s\n",
                    use->store_message.c_str());
       return;
     }
-    fresh = std::move(homotopy.solutions);
-    moved = &*fresh;
-    move_seconds = h.wall_seconds;
+    moved = &*fresh.set_there;
+    move_seconds = fresh.summary.wall_seconds;
   }
   SolutionCacheEntry entry;
   entry.command = setup.command;

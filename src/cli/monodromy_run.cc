@@ -484,6 +484,27 @@ VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, s
   return point;
 }
 
+MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                         const SolutionSet& set, const VectorXc& base, const VectorXc& point,
+                         const MonodromyFlags& flags) {
+  std::vector<VectorXc> representatives;
+  for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
+  ParameterHomotopyResult homotopy =
+      TrackParameterHomotopy(system, symmetries, representatives, base, point,
+                             HomotopyOptionsFor(flags), &InterruptFlag());
+  MovedSet moved;
+  moved.summary = homotopy.summary;
+  if (!homotopy.summary.succeeded()) {
+    moved.failure = homotopy.summary.message;
+  } else if (homotopy.summary.points != set.num_points()) {
+    moved.failure = "the moved set holds " + std::to_string(homotopy.summary.points) +
+                    " points, not " + std::to_string(set.num_points());
+  } else {
+    moved.set_there = std::move(homotopy.solutions);
+  }
+  return moved;
+}
+
 namespace {
 // Random stream of the trace test's random point (one point per round).
 constexpr std::uint64_t kTracePointStream = 0x7ace9;
@@ -509,26 +530,19 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
   if (certify.point == "random") {
     const VectorXc point = RandomComplexPoint(
         base, flags, flags.seed * 1000 + static_cast<std::uint64_t>(round), kTracePointStream);
-    std::vector<VectorXc> representatives;
-    for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
-    ParameterHomotopyResult homotopy =
-        TrackParameterHomotopy(system, symmetries, representatives, base, point,
-                               HomotopyOptionsFor(flags), &InterruptFlag());
-    out->move = homotopy.summary;
-    if (homotopy.summary.succeeded() && homotopy.summary.points == set.num_points()) {
+    MovedSet moved = MoveSolutionSet(system, symmetries, set, base, point, flags);
+    out->move = moved.summary;
+    if (moved.set_there) {
       out->point = "random";
       out->moved_parameters = point;
-      out->moved = std::move(homotopy.solutions);
+      out->moved = std::move(moved.set_there);
       if (progress) {
         std::fprintf(stderr,
                      "trace test (round %d): moved the set to a random complex point (%.3g s)\n",
-                     round + 1, homotopy.summary.wall_seconds);
+                     round + 1, moved.summary.wall_seconds);
       }
     } else {
-      out->move_message = homotopy.summary.succeeded()
-                              ? "the moved set holds " + std::to_string(homotopy.summary.points) +
-                                    " points, not " + std::to_string(set.num_points())
-                              : homotopy.summary.message;
+      out->move_message = moved.failure;
       if (progress) {
         std::fprintf(stderr,
                      "trace test (round %d): moving the set to a random complex point failed (%s); "

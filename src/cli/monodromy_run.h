@@ -109,6 +109,18 @@ ParameterHomotopyOptions HomotopyOptionsFor(const MonodromyFlags& flags);
 VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, std::uint64_t seed,
                             std::uint64_t stream);
 
+// `set` (solutions at `base`) moved to `point` by a parameter homotopy of its class
+// representatives. `set_there` holds the endpoints when every one is a distinct regular
+// solution and their orbits hold all of the set's points; otherwise `failure` says why.
+struct MovedSet {
+  ParameterHomotopySummary summary;
+  std::optional<SolutionSet> set_there;
+  std::string failure;
+};
+MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                         const SolutionSet& set, const VectorXc& base, const VectorXc& point,
+                         const MonodromyFlags& flags);
+
 // The trace test of `set` (solutions at `base`) for round `round`, at the task or at a random
 // complex point as certify.point says. With "random", the set's class representatives are
 // moved by a parameter homotopy; when every endpoint is a distinct regular solution and the
