@@ -260,6 +260,19 @@ TEST_F(CliTest, CertifyAcceptsACompleteSetAndRejectsIncompleteOrDuplicatedOnes) 
     EXPECT_EQ(incomplete.exit_code, 3) << incomplete.output;
     EXPECT_NE(incomplete.output.find("trace test: FAILED"), std::string::npos) << incomplete.output;
   }
+  // A set with a point that is no solution cannot be moved to the random point: the test says
+  // why, runs at the task instead, and fails there.
+  Expected<CsvTable> table = ReadCsvFile(out + "/solutions.csv");
+  ASSERT_TRUE(table.has_value());
+  table->rows.back()[static_cast<std::size_t>(table->Column("x0_re"))] = "0.5";
+  const std::string wrong = Write("wrong.csv", FormatCsv(*table));
+  const CommandResult not_moved = RunSynth("certify" + common + " --solutions " + wrong);
+  EXPECT_EQ(not_moved.exit_code, 3) << not_moved.output;
+  EXPECT_NE(not_moved.output.find("moving the set to a random complex point failed"),
+            std::string::npos)
+      << not_moved.output;
+  EXPECT_NE(not_moved.output.find("trace test: FAILED"), std::string::npos) << not_moved.output;
+  EXPECT_NE(not_moved.output.find("at the task"), std::string::npos) << not_moved.output;
   const CommandResult duplicated = RunSynth("certify" + common + " --solutions " + twice);
   EXPECT_EQ(duplicated.exit_code, 2) << duplicated.output;
   EXPECT_NE(duplicated.output.find("duplicates row 1"), std::string::npos) << duplicated.output;
