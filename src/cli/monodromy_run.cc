@@ -475,12 +475,10 @@ ParameterHomotopyOptions HomotopyOptionsFor(const MonodromyFlags& flags) {
 
 VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, std::uint64_t seed,
                             std::uint64_t stream) {
-  const int m = static_cast<int>(base.size());
-  const double rms = m > 0 ? base.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
-  const double floor = std::max(flags.ToOptions().loop_scale_floor * rms, 1e-12);
+  const Eigen::VectorXd scales = RandomPointScales(base, flags.ToOptions().loop_scale_floor);
   RandomStream rng(seed, stream);
-  VectorXc point(m);
-  for (int i = 0; i < m; ++i) point[i] = std::max(std::abs(base[i]), floor) * rng.ComplexNormal();
+  VectorXc point(scales.size());
+  for (Eigen::Index i = 0; i < scales.size(); ++i) point[i] = scales[i] * rng.ComplexNormal();
   return point;
 }
 

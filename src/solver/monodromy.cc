@@ -138,18 +138,24 @@ bool MonodromySolver::StaleLoopsSuffice() const {
 
 MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
   RandomStream rng(options_.seed, 1000 + static_cast<std::uint64_t>(loop_index));
-  const int m = static_cast<int>(base_.size());
-  const double rms = m > 0 ? base_.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
-  const double floor = std::max(options_.loop_scale_floor * rms, 1e-12);
+  const Eigen::VectorXd scales = RandomPointScales(base_, options_.loop_scale_floor);
   Loop loop;
-  loop.p1.resize(m);
-  loop.p2.resize(m);
-  for (int i = 0; i < m; ++i) {
-    const double scale = std::max(std::abs(base_[i]), floor);
-    loop.p1[i] = scale * rng.ComplexNormal();
-    loop.p2[i] = scale * rng.ComplexNormal();
+  loop.p1.resize(scales.size());
+  loop.p2.resize(scales.size());
+  for (Eigen::Index i = 0; i < scales.size(); ++i) {
+    loop.p1[i] = scales[i] * rng.ComplexNormal();
+    loop.p2[i] = scales[i] * rng.ComplexNormal();
   }
   return loop;
+}
+
+Eigen::VectorXd RandomPointScales(const VectorXc& base, double floor_fraction) {
+  const Eigen::Index m = base.size();
+  const double rms = m > 0 ? base.norm() / std::sqrt(static_cast<double>(m)) : 1.0;
+  const double floor = std::max(floor_fraction * rms, 1e-12);
+  Eigen::VectorXd scales(m);
+  for (Eigen::Index i = 0; i < m; ++i) scales[i] = std::max(std::abs(base[i]), floor);
+  return scales;
 }
 
 MonodromyState MonodromySolver::State() const {

@@ -259,6 +259,11 @@ class MonodromySolver {
   RemoteTrackers* remote_ = nullptr;
 };
 
+// The scale of each parameter for random points near p* (monodromy's loop points, the trace
+// test's and the cache's random point): |p*_i|, floored at floor_fraction times the
+// root-mean-square of p* (so that parameters that are 0 at p* still move), and at 1e-12.
+Eigen::VectorXd RandomPointScales(const VectorXc& base, double floor_fraction);
+
 // Tracks x around the loop p* → p1 → p2 → p* with `tracker`; the result's x is the endpoint.
 void TrackLoop(Tracker& tracker, const VectorXc& start, const VectorXc& base, const VectorXc& p1,
                const VectorXc& p2, PathResult& result);

@@ -217,13 +217,27 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     });
     pencil_paths += 2 * static_cast<std::int64_t>(end - begin);
   };
-  // Appends the points of W′ not yet in `points` (the set only grows, in insertion order).
+  // Appends the points of W′ not yet in `points` and returns the index of the first one to
+  // track. A resumed search rebuilds its set from the representatives in order, so the points
+  // tracked so far stay its first ones; should they not, every W′ point is taken again.
   auto add_other_points = [&]() {
     const SolutionSet& other_set = other_solver.solutions();
-    const std::size_t have = points.size() - solutions.size();
+    const std::size_t w = solutions.size();
+    std::size_t have = points.size() - w;
+    for (std::size_t i = 0; i < have; ++i) {
+      if (i >= static_cast<std::size_t>(other_set.num_points()) ||
+          other_set.point(static_cast<int>(i)) != points[w + i]) {
+        points.resize(w);  // W's pencil paths stay valid; track_pencil resizes the rest
+        ok.resize(std::min(ok.size(), w));
+        have = 0;
+        break;
+      }
+    }
+    const std::size_t first = points.size();
     for (int i = static_cast<int>(have); i < other_set.num_points(); ++i) {
       points.push_back(other_set.point(i));
     }
+    return first;
   };
   add_other_points();
   track_pencil(0);
@@ -282,10 +296,9 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     result.other_monodromy = other_solver.Resume(state, other_callbacks, interrupt);
     ++result.other_extra_looks;
     if (result.other_monodromy.termination == MonodromyTermination::kInterrupted) break;
-    const std::size_t before = points.size();
-    add_other_points();
-    if (points.size() == before) continue;  // nothing new (yet): W may be incomplete
-    track_pencil(before);
+    const std::size_t first = add_other_points();
+    if (first == points.size()) continue;  // nothing new: W itself may be incomplete
+    track_pencil(first);
     evaluate();
   }
 
