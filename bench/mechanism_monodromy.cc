@@ -132,10 +132,14 @@ int main(int argc, char** argv) {
     std::printf("\n");
     if (!reported_half && 2 * r.known_after >= known) {
       reported_half = true;
+      // No unbiased estimate from these loops can have a smaller standard deviation.
+      const double bound = CramerRaoStandardDeviation(counts, known);
       std::printf(
-          "  first loop with half of the %lld classes known: Schnabel %.1f, %+.2f%%\n",
+          "  first loop with half of the %lld classes known: Schnabel %.1f, %+.2f%% "
+          "(Cramer-Rao s.d. from loops 1-%d: %.1f, %.2f%%)\n",
           static_cast<long long>(known), e.schnabel.value,
-          100.0 * (e.schnabel.value - static_cast<double>(known)) / static_cast<double>(known));
+          100.0 * (e.schnabel.value - static_cast<double>(known)) / static_cast<double>(known),
+          r.loop, bound, 100.0 * bound / static_cast<double>(known));
     }
     std::fflush(stdout);
     // A literature count, once reached, needs no further loops; estimated counts do.

@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <thread>
 
 namespace synth {
@@ -175,6 +176,26 @@ TEST_F(CliTest, EstimateReproducesTheLoopLogOfARun) {
     }
   }
   EXPECT_GT(compared, 20);
+
+  // --population adds the Cramér–Rao bound of loops 1..k, falling from loop to loop, and
+  // refuses a count smaller than a loop of the log.
+  const CommandResult bounded = RunSynth("estimate " + out + "/loops.csv --population 64");
+  ASSERT_EQ(bounded.exit_code, 0) << bounded.output;
+  Expected<CsvTable> with_bound = ParseCsv(bounded.output, "stdout");
+  ASSERT_TRUE(with_bound.has_value());
+  const int sd = with_bound->Column("cramer_rao_sd");
+  ASSERT_GE(sd, 0);
+  ASSERT_EQ(with_bound->rows.size(), logged->rows.size());
+  double previous = std::numeric_limits<double>::infinity();
+  for (const auto& row : with_bound->rows) {
+    const double value = *ParseNumber(row[static_cast<std::size_t>(sd)]);
+    EXPECT_LE(value, previous);
+    previous = value;
+  }
+  EXPECT_LT(previous, 64);
+  const CommandResult too_small = RunSynth("estimate " + out + "/loops.csv --population 3");
+  EXPECT_EQ(too_small.exit_code, 2) << too_small.output;
+  EXPECT_NE(too_small.output.find("--population 3"), std::string::npos) << too_small.output;
 }
 
 TEST_F(CliTest, ARunKilledMidwayAndResumedFindsTheSameSolutions) {

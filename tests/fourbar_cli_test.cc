@@ -207,6 +207,11 @@ TEST(FourBarCommand, FindsAllThirtySixFivePointSolutionsAndTheMadeUpLinkage) {
   EXPECT_EQ(summary["solutions"], 36);
   EXPECT_EQ(summary["trace_test"]["passed"], true);
   EXPECT_LT(summary["trace_test"]["residual"].get<double>(), 1e-10);
+  EXPECT_LT(summary["trace_test"]["bending_residual"].get<double>(), 1e-10);
+  // The curve over a random direction meets a random hyperplane in 952 points. With this seed
+  // the first W' search stops at 951, which passed on the first residual alone (3.3e-9
+  // < 1e-8); the bending residual (3.6e-8) fails it, and the second round's new W' has all.
+  EXPECT_EQ(summary["trace_test"]["other_solutions"], 952);
   EXPECT_EQ(summary["units"], "mm");
   EXPECT_TRUE(summary["discarded"].is_object());
   EXPECT_EQ(summary["filtered"], nlohmann::json::object());

@@ -98,10 +98,11 @@ int RunCertify(CertifyArgs& args) {
                   &result);
   const TraceTestResult& trace = result.trace;
   std::printf(
-      "trace test: %s, residual %.3g, %lld solutions, %lld other solutions, direction %s, form "
-      "%s, at the %s%s%s\n",
-      trace.passed ? "passed" : "FAILED", trace.residual, static_cast<long long>(trace.solutions),
-      static_cast<long long>(trace.other_solutions), trace.direction.c_str(), trace.form.c_str(),
+      "trace test: %s, residual %.3g (bending %.3g), %lld solutions, %lld other solutions, "
+      "direction %s, form %s, at the %s%s%s\n",
+      trace.passed ? "passed" : "FAILED", trace.residual, trace.bending_residual,
+      static_cast<long long>(trace.solutions), static_cast<long long>(trace.other_solutions),
+      trace.direction.c_str(), trace.form.c_str(),
       result.point == "random" ? "random point" : "task", trace.message.empty() ? "" : "; ",
       trace.message.c_str());
   std::printf("%s\n", krawczyk.BriefReport().c_str());

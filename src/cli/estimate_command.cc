@@ -2,6 +2,7 @@
 #include "src/cli/commands.h"
 #include "src/cli/run_support.h"
 #include "src/estimate/capture_recapture.h"
+#include "src/io/csv.h"
 #include "src/io/run_files.h"
 
 #include <cstdio>
@@ -13,6 +14,7 @@ namespace {
 struct EstimateArgs {
   std::string loops_path;
   int window = 3;
+  std::int64_t population = 0;  // > 0: add the Cramér–Rao column for this many classes
 };
 
 int RunEstimate(const EstimateArgs& args) {
@@ -30,7 +32,38 @@ int RunEstimate(const EstimateArgs& args) {
     return kExitBadInput;
   }
   const std::vector<LoopEstimates> estimates = EstimateLoops(*counts, options);
-  const std::string table = FormatEstimatesCsv(loop_numbers, *counts, estimates);
+  std::string table = FormatEstimatesCsv(loop_numbers, *counts, estimates);
+  if (args.population > 0) {
+    for (const LoopCounts& loop : *counts) {
+      if (loop.started > args.population || loop.ended > args.population) {
+        std::fprintf(stderr,
+                     "--population %lld: %s has a loop with %lld starts and %lld ends, more "
+                     "than that many classes\n",
+                     static_cast<long long>(args.population), args.loops_path.c_str(),
+                     static_cast<long long>(loop.started), static_cast<long long>(loop.ended));
+        return kExitBadInput;
+      }
+    }
+    // One more column: the bound from loops 1..k, row k (the table has a header and one row
+    // per loop, in order).
+    std::string with_bound;
+    std::size_t row = 0;
+    for (std::size_t pos = 0; pos < table.size();) {
+      const std::size_t end = table.find('\n', pos);
+      with_bound.append(table, pos, end - pos);
+      if (row == 0) {
+        with_bound += ",cramer_rao_sd";
+      } else {
+        with_bound += ',';
+        with_bound +=
+            FormatNumber(CramerRaoStandardDeviation({counts->data(), row}, args.population));
+      }
+      with_bound += '\n';
+      ++row;
+      pos = end + 1;
+    }
+    table = std::move(with_bound);
+  }
   std::fwrite(table.data(), 1, table.size(), stdout);
   return kExitOk;
 }
@@ -45,6 +78,10 @@ Command RegisterEstimate(CLI::App& app) {
                   "CSV with columns loop, started, ended, recaptured")
       ->required();
   sub->add_option("--window", args->window, "Schnabel rolling window (loops)");
+  sub->add_option("--population", args->population,
+                  "Add a column cramer_rao_sd: the smallest standard deviation an unbiased "
+                  "estimate of N classes can have from loops 1..k")
+      ->check(CLI::PositiveNumber);
   return [args, sub]() { return sub->parsed() ? RunEstimate(*args) : -1; };
 }
 

@@ -284,6 +284,7 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
   summary["orbit_size"] = s.orbit_size;
   summary["loops"] = s.loops.size();
   summary["paths_tracked"] = s.paths_tracked;
+  summary["segments_tracked"] = s.segments_tracked;
   summary["path_failures"] = s.path_failures;
   summary["termination"] = std::string(ToString(s.termination));
   summary["seed"] = s.seed;
@@ -573,9 +574,11 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
     if (out.point.empty()) return out;  // invalid --trace-direction or --trace-form
     ++out.rounds;
     if (!flags.quiet) {
-      std::fprintf(stderr, "trace test (round %d): %s, residual %.3g, %lld other solutions%s%s\n",
+      std::fprintf(stderr,
+                   "trace test (round %d): %s, residual %.3g (bending %.3g), %lld other "
+                   "solutions%s%s\n",
                    out.rounds, out.trace.passed ? "passed" : "FAILED", out.trace.residual,
-                   static_cast<long long>(out.trace.other_solutions),
+                   out.trace.bending_residual, static_cast<long long>(out.trace.other_solutions),
                    out.trace.message.empty() ? "" : "; ", out.trace.message.c_str());
     }
     if (out.trace.passed || out.rounds >= certify.rounds || InterruptFlag().load()) break;
@@ -621,6 +624,7 @@ void AddCertification(const std::string& directory, const CertificationResult& c
   nlohmann::json trace = {{"performed", c.trace.performed},
                           {"passed", c.trace.passed},
                           {"residual", JsonNumber(c.trace.residual)},
+                          {"bending_residual", JsonNumber(c.trace.bending_residual)},
                           {"other_solutions", c.trace.other_solutions},
                           {"direction", c.trace.direction},
                           {"form", c.trace.form},

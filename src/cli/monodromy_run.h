@@ -26,11 +26,9 @@ struct MonodromyFlags {
   std::uint64_t seed = 1;
   int threads = 0;
   // Stop after at least stale_loops loops in a row with nothing new, once they bound the chance
-  // of a missed class by stale_bound (MonodromyOptions::stale_miss_bound). The bound assumes
-  // that a loop permutes the solutions like a random permutation, which large problems show
-  // (recaptures as the capture-recapture model predicts) and small ones need not: a loop
-  // around few branch points moves few solutions. So the count stays the main rule.
-  int stale_loops = 5;
+  // of a missed class by stale_bound (MonodromyOptions::stale_miss_bound: the random-permutation
+  // model, corrected by the catch rate the run's late loops showed).
+  int stale_loops = 2;
   double stale_bound = 1e-3;
   std::int64_t target_count = 0;
   double coverage = 0;

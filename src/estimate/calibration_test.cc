@@ -1,9 +1,13 @@
 #include "src/estimate/calibration.h"
 
+#include "src/core/random.h"
+#include "src/estimate/capture_recapture.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -104,6 +108,36 @@ TEST(Calibration, ChapmanIntervalsCoverTheTrueCountOnceRecapturesAreFrequent) {
   ASSERT_GT(open_rows[0].loops, 1000);
   EXPECT_GE(open_rows[0].chapman.Rate(), 0.90)
       << open_rows[0].chapman.covered << " of " << open_rows[0].loops;
+}
+
+TEST(CramerRao, NoEstimateAtTheFirstHalfKnownLoopBeatsTheBound) {
+  // Simulated runs on 1442 classes: the Schnabel estimate (window 3) at the first loop that
+  // ends with half known scatters at least as much as the bound computed from those loops.
+  const std::int64_t n = 1442;
+  double sum_sq = 0;
+  double sum_bound = 0;
+  const int runs = 300;
+  for (int run = 0; run < runs; ++run) {
+    RandomStream stream(77, static_cast<std::uint64_t>(run));
+    const std::vector<LoopCounts> loops = SimulateMonodromyRun(n, 0, &stream);
+    std::size_t half = 0;
+    for (std::int64_t known = 1; half < loops.size(); ++half) {
+      known += loops[half].ended - loops[half].recaptured;
+      if (2 * known >= n) break;
+    }
+    ASSERT_LT(half, loops.size());
+    const std::size_t first = half >= 2 ? half - 2 : 0;
+    const Estimate schnabel = Schnabel({loops.data() + first, half - first + 1});
+    ASSERT_TRUE(schnabel.available);
+    sum_sq += (schnabel.value - n) * (schnabel.value - n);
+    sum_bound += CramerRaoStandardDeviation({loops.data(), half + 1}, n);
+  }
+  const double scatter = std::sqrt(sum_sq / runs);
+  const double bound = sum_bound / runs;
+  std::printf("half-known loop: Schnabel rms error %.1f, Cramer-Rao bound %.1f (of %lld)\n",
+              scatter, bound, static_cast<long long>(n));
+  EXPECT_GT(scatter, 0.85 * bound);
+  EXPECT_GT(bound / n, 0.04) << "3% at half is within one standard deviation, not a guarantee";
 }
 
 TEST(Calibration, RecordsEveryLoopOfEveryRunInOrder) {

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <vector>
 
 namespace synth {
 namespace {
@@ -115,6 +116,48 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
     });
   }
   return estimates;
+}
+
+double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_t population) {
+  const std::int64_t n = population;
+  // harmonic[j] = 1 + 1/2 + ... + 1/j: differences of digamma at integers.
+  std::vector<double> harmonic(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)) + 1, 0.0);
+  for (std::int64_t j = 1; j <= n; ++j) {
+    harmonic[static_cast<std::size_t>(j)] =
+        harmonic[static_cast<std::size_t>(j - 1)] + 1.0 / static_cast<double>(j);
+  }
+  auto h = [&](std::int64_t j) { return harmonic[static_cast<std::size_t>(j)]; };
+  auto log_choose = [](double a, double b) {
+    return std::lgamma(a + 1) - std::lgamma(b + 1) - std::lgamma(a - b + 1);
+  };
+  double information = 0;
+  for (const LoopCounts& loop : loops) {
+    CheckCounts(loop, "CramerRaoStandardDeviation");
+    const std::int64_t marked = loop.started;
+    const std::int64_t drawn = loop.ended;
+    if (marked > n || drawn > n) {
+      std::fprintf(stderr,
+                   "synth::CramerRaoStandardDeviation: a loop with S=%lld E=%lld cannot come "
+                   "from %lld classes\n",
+                   static_cast<long long>(marked), static_cast<long long>(drawn),
+                   static_cast<long long>(n));
+      std::abort();
+    }
+    // log P(r) = log C(K, r) + log C(N − K, E − r) − log C(N, E); its N-derivative is
+    // ψ(N − K + 1) − ψ(N − K − E + r + 1) − ψ(N + 1) + ψ(N − E + 1).
+    const double log_total = log_choose(static_cast<double>(n), static_cast<double>(drawn));
+    const std::int64_t r_min = std::max<std::int64_t>(0, drawn - (n - marked));
+    const std::int64_t r_max = std::min(marked, drawn);
+    const double fixed = h(n) - h(n - drawn);
+    for (std::int64_t r = r_min; r <= r_max; ++r) {
+      const double log_p =
+          log_choose(static_cast<double>(marked), static_cast<double>(r)) +
+          log_choose(static_cast<double>(n - marked), static_cast<double>(drawn - r)) - log_total;
+      const double score = (h(n - marked) - h(n - marked - drawn + r)) - fixed;
+      information += std::exp(log_p) * score * score;
+    }
+  }
+  return information > 0 ? 1.0 / std::sqrt(information) : std::numeric_limits<double>::infinity();
 }
 
 }  // namespace synth

@@ -83,4 +83,12 @@ Estimate Schnabel(std::span<const LoopCounts> window, double z = 1.96);
 std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
                                          const EstimatorOptions& options);
 
+// The Cramér–Rao bound on estimating the number N of classes from these loops: the smallest
+// standard deviation any unbiased estimate from their counts can have, when each loop's R is
+// hypergeometric (its #E distinct end classes a uniformly random #E-subset of the N classes,
+// #S of which were marked), evaluated at N = `population` (≥ the largest #S and #E). It says
+// how close to N an estimate at a given loop can be expected to come, whatever the estimator:
+// Alt's problem at its first half-known loop allows no better than about 5% (docs/estimates.md).
+double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_t population);
+
 }  // namespace synth

@@ -212,5 +212,35 @@ TEST(CaptureRecaptureDeathTest, AbortsOnCountsNoLoopCanProduce) {
   EXPECT_DEATH(EstimateLoops(bad, EstimatorOptions{.window = 0}), "window");
 }
 
+TEST(CramerRao, MatchesTheLargeSampleVarianceOfLincolnPetersenForOneLoop) {
+  // For one loop the Lincoln–Petersen estimate is efficient for large counts, so the bound is
+  // its delta-method standard deviation: Var(KC/R) ≈ (KC)² Var(R) / E[R]⁴, R hypergeometric.
+  const double n = 1442, k = 439, c = 439;
+  const double mean_r = k * c / n;
+  const double var_r = c * (k / n) * (1 - k / n) * (n - c) / (n - 1);
+  const double delta_sd = k * c * std::sqrt(var_r) / (mean_r * mean_r);
+  const LoopCounts loop{.started = 439, .ended = 439, .recaptured = 0};
+  const double bound = CramerRaoStandardDeviation({&loop, 1}, 1442);
+  EXPECT_NEAR(bound / delta_sd, 1.0, 0.03) << bound << " vs " << delta_sd;
+}
+
+TEST(CramerRao, FallsWithEveryLoopAndAllowsAboutFivePercentAtHalfOfAlt) {
+  // Alt's problem, seed 1: the loops up to the first one that ends with half of 1442 known.
+  std::vector<LoopCounts> loops;
+  for (const std::int64_t s : {1, 2, 4, 8, 16, 32, 63, 123, 238, 439}) {
+    loops.push_back({.started = s, .ended = s, .recaptured = 0});
+  }
+  double previous = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 1; k <= loops.size(); ++k) {
+    const double bound = CramerRaoStandardDeviation({loops.data(), k}, 1442);
+    EXPECT_LT(bound, previous) << "after loop " << k;
+    previous = bound;
+  }
+  EXPECT_NEAR(previous / 1442, 0.0535, 0.001);
+  // A loop that marks nothing carries no information about N.
+  const LoopCounts empty{.started = 0, .ended = 5, .recaptured = 0};
+  EXPECT_TRUE(std::isinf(CramerRaoStandardDeviation({&empty, 1}, 100)));
+}
+
 }  // namespace
 }  // namespace synth

@@ -68,11 +68,14 @@ std::string EscapeFingerprint(std::string_view text) {
   std::string out;
   out.reserve(text.size());
   for (const char c : text) {
-    switch (c) {
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\r': out += "\\r"; break;
-      default: out += c;
+    if (c == '\\') {
+      out += "\\\\";
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      out += c;
     }
   }
   return out;
@@ -118,8 +121,7 @@ class CheckpointParser {
   // corrupted count cannot make the reader allocate more than the file could describe.
   bool ReadCount(std::string_view items, std::int64_t bytes_per_item, std::int64_t* count);
   // A line "name INT" with INT in [min, max].
-  bool ReadScalarLine(std::string_view name, std::int64_t min, std::int64_t max,
-                      std::int64_t* out);
+  bool ReadScalarLine(std::string_view name, std::int64_t min, std::int64_t max, std::int64_t* out);
 
   bool ParseHeader(std::string* fingerprint);
   bool ParseScalars(MonodromyState* state);
@@ -127,12 +129,14 @@ class CheckpointParser {
   bool ParseRepresentatives(MonodromyState* state);
   bool ParseLoops(MonodromyState* state);
   bool ParsePending(MonodromyState* state);
+  bool ParseHandover(MonodromyState* state);
   bool ParseEnd();
 
   LineCursor cursor_;
   const std::string& path_;
   std::string_view section_;
   std::int64_t index_ = -1;  // item within section_, -1 for the section's own line
+  std::int64_t version_ = kCheckpointVersion;
   Error error_;
 };
 
@@ -160,16 +164,16 @@ bool CheckpointParser::ExpectKeyword(std::string_view keyword) {
   if (field.empty()) {
     return Fail(EndColumn(), "expected '" + std::string(keyword) + "', found an empty line");
   }
-  return Fail(Column(field),
-              "expected '" + std::string(keyword) + "', found " + Quoted(field));
+  return Fail(Column(field), "expected '" + std::string(keyword) + "', found " + Quoted(field));
 }
 
 bool CheckpointParser::ReadInt(std::string_view what, std::int64_t min, std::int64_t max,
                                std::int64_t* out) {
   const std::string_view field = NextField();
   if (field.empty()) {
-    return Fail(EndColumn(), "expected " + std::string(what) + " (an integer), found the end "
-                             "of the line");
+    return Fail(EndColumn(), "expected " + std::string(what) +
+                                 " (an integer), found the end "
+                                 "of the line");
   }
   std::int64_t value = 0;
   const std::from_chars_result result =
@@ -283,11 +287,13 @@ bool CheckpointParser::ParseHeader(std::string* fingerprint) {
   }
   std::int64_t version = 0;
   if (!ReadInt("the format version", 0, kInt64Max, &version)) return false;
-  if (version != kCheckpointVersion) {
-    return Fail(static_cast<int>(kMagic.size()) + 2,
-                "unsupported checkpoint version " + std::to_string(version) +
-                    " (this build reads version " + std::to_string(kCheckpointVersion) + ")");
+  if (version != 1 && version != kCheckpointVersion) {
+    return Fail(static_cast<int>(kMagic.size()) + 2, "unsupported checkpoint version " +
+                                                         std::to_string(version) +
+                                                         " (this build reads versions 1 and " +
+                                                         std::to_string(kCheckpointVersion) + ")");
   }
+  version_ = version;
   if (!ExpectEndOfLine()) return false;
 
   section_ = "fingerprint";
@@ -309,9 +315,15 @@ bool CheckpointParser::ParseHeader(std::string* fingerprint) {
     const int column = static_cast<int>(kKey.size() + 2 + i);
     if (i + 1 == escaped.size()) return Fail(column, "the fingerprint ends in a lone '\\'");
     switch (escaped[++i]) {
-      case '\\': value += '\\'; break;
-      case 'n': value += '\n'; break;
-      case 'r': value += '\r'; break;
+      case '\\':
+        value += '\\';
+        break;
+      case 'n':
+        value += '\n';
+        break;
+      case 'r':
+        value += '\r';
+        break;
       default:
         return Fail(column, "unknown escape '\\" + std::string(1, escaped[i]) +
                                 "' in the fingerprint (expected \\\\, \\n or \\r)");
@@ -336,6 +348,10 @@ bool CheckpointParser::ParseScalars(MonodromyState* state) {
 
   if (!ReadScalarLine("pending_loop", 0, kIntMax, &value)) return false;
   state->pending_loop = static_cast<int>(value);
+  if (version_ < 2) return true;
+  if (!ReadScalarLine("segments_tracked", 0, kInt64Max, &state->segments_tracked)) return false;
+  if (!ReadScalarLine("handover_loop", 0, kIntMax, &value)) return false;
+  state->handover_loop = static_cast<int>(value);
   return true;
 }
 
@@ -364,9 +380,9 @@ bool CheckpointParser::ParseRepresentatives(MonodromyState* state) {
   section_ = "representatives";
   index_ = -1;
   std::int64_t count = 0, dim = 0;
-  if (!NextLine("'representatives <count> <dimension>'") ||
-      !ExpectKeyword("representatives") || !ReadCount("representatives", 1, &count) ||
-      !ReadInt("the dimension", 0, kIntMax, &dim) || !ExpectEndOfLine()) {
+  if (!NextLine("'representatives <count> <dimension>'") || !ExpectKeyword("representatives") ||
+      !ReadCount("representatives", 1, &count) || !ReadInt("the dimension", 0, kIntMax, &dim) ||
+      !ExpectEndOfLine()) {
     return false;
   }
   state->representatives.resize(static_cast<std::size_t>(count));
@@ -387,8 +403,8 @@ bool CheckpointParser::ParseLoops(MonodromyState* state) {
   index_ = -1;
   std::int64_t count = 0;
   // "1 0 0 0 0 0 0 0 0\n" is the shortest loop line.
-  if (!NextLine("'loops <count>'") || !ExpectKeyword("loops") ||
-      !ReadCount("loops", 18, &count) || !ExpectEndOfLine()) {
+  if (!NextLine("'loops <count>'") || !ExpectKeyword("loops") || !ReadCount("loops", 18, &count) ||
+      !ExpectEndOfLine()) {
     return false;
   }
   state->loops.resize(static_cast<std::size_t>(count));
@@ -397,8 +413,7 @@ bool CheckpointParser::ParseLoops(MonodromyState* state) {
     std::int64_t number = 0;
     if (!NextLine("a loop line 'loop started ended recaptured new_classes failed known_after "
                   "jumps seconds'") ||
-        !ReadInt("loop", 0, kIntMax, &number) ||
-        !ReadInt("started", 0, kInt64Max, &loop.started) ||
+        !ReadInt("loop", 0, kIntMax, &number) || !ReadInt("started", 0, kInt64Max, &loop.started) ||
         !ReadInt("ended", 0, kInt64Max, &loop.ended) ||
         !ReadInt("recaptured", 0, kInt64Max, &loop.recaptured) ||
         !ReadInt("new_classes", 0, kInt64Max, &loop.new_classes) ||
@@ -448,12 +463,47 @@ bool CheckpointParser::ParsePending(MonodromyState* state) {
     if (!ReadInt("accepted_steps", 0, kIntMax, &accepted) ||
         !ReadInt("rejected_steps", 0, kIntMax, &rejected) ||
         !ReadInt("the dimension", 0, kIntMax, &dim) ||
-        !ReadComplexes(dim, "the path's x", &path.x) || !ExpectEndOfLine()) {
+        !ReadComplexes(dim, "the path's x", &path.x)) {
       return false;
     }
+    if (version_ >= 2 && (!ReadInt("the dimension of at_q2", 0, kIntMax, &dim) ||
+                          !ReadComplexes(dim, "the path's point at q2", &path.at_q2))) {
+      return false;
+    }
+    if (!ExpectEndOfLine()) return false;
     path.start = static_cast<int>(start);
     path.accepted_steps = static_cast<int>(accepted);
     path.rejected_steps = static_cast<int>(rejected);
+  }
+  if (version_ < 2) {
+    // Version 1 was written by a build whose loops had other random points, so its pending
+    // paths belong to a different loop: that loop is tracked again from the start.
+    state->pending_loop = 0;
+    state->pending.clear();
+  }
+  return true;
+}
+
+bool CheckpointParser::ParseHandover(MonodromyState* state) {
+  if (version_ < 2) return true;
+  section_ = "handover";
+  index_ = -1;
+  std::int64_t count = 0;
+  // "0\n" is the shortest handover line.
+  if (!NextLine("'handover <count>'") || !ExpectKeyword("handover") ||
+      !ReadCount("handover points", 2, &count) || !ExpectEndOfLine()) {
+    return false;
+  }
+  state->handover.resize(static_cast<std::size_t>(count));
+  for (index_ = 0; index_ < count; ++index_) {
+    std::int64_t dim = 0;
+    if (!NextLine("a handover line 'dimension re0 im0 ...'") ||
+        !ReadInt("the dimension", 0, kIntMax, &dim) ||
+        !ReadComplexes(dim, "the handover point",
+                       &state->handover[static_cast<std::size_t>(index_)]) ||
+        !ExpectEndOfLine()) {
+      return false;
+    }
   }
   return true;
 }
@@ -471,7 +521,8 @@ bool CheckpointParser::ParseEnd() {
 
 bool CheckpointParser::Parse(MonodromyState* state, std::string* fingerprint) {
   return ParseHeader(fingerprint) && ParseScalars(state) && ParseBaseParameters(state) &&
-         ParseRepresentatives(state) && ParseLoops(state) && ParsePending(state) && ParseEnd();
+         ParseRepresentatives(state) && ParseLoops(state) && ParsePending(state) &&
+         ParseHandover(state) && ParseEnd();
 }
 
 }  // namespace
@@ -506,6 +557,8 @@ bool EmitCheckpoint(const MonodromyStateView& view, std::string_view fingerprint
   AppendDouble(out, view.elapsed_seconds);
   out += '\n';
   AppendField(out, "pending_loop", view.pending_loop);
+  AppendField(out, "segments_tracked", view.segments_tracked);
+  AppendField(out, "handover_loop", view.handover_loop);
 
   AppendField(out, "base_parameters", base.size());
   for (Eigen::Index i = 0; i < base.size(); ++i) {
@@ -540,9 +593,8 @@ bool EmitCheckpoint(const MonodromyStateView& view, std::string_view fingerprint
   for (std::size_t k = 0; k < num_loops; ++k) {
     const LoopRecord& loop = (*view.loops)[k];
     AppendInt(out, loop.loop);
-    for (const std::int64_t value : {loop.started, loop.ended, loop.recaptured,
-                                     loop.new_classes, loop.failed, loop.known_after,
-                                     loop.jumps}) {
+    for (const std::int64_t value : {loop.started, loop.ended, loop.recaptured, loop.new_classes,
+                                     loop.failed, loop.known_after, loop.jumps}) {
       out += ' ';
       AppendInt(out, value);
     }
@@ -564,6 +616,18 @@ bool EmitCheckpoint(const MonodromyStateView& view, std::string_view fingerprint
     out += ' ';
     AppendInt(out, path.x->size());
     AppendComplexes(out, *path.x, /*leading_space=*/true);
+    const VectorXc& at_q2 = path.at_q2 ? *path.at_q2 : empty;
+    out += ' ';
+    AppendInt(out, at_q2.size());
+    AppendComplexes(out, at_q2, /*leading_space=*/true);
+    out += '\n';
+    if (!maybe_flush()) return false;
+  }
+  AppendField(out, "handover", view.num_handover);
+  for (std::int64_t c = 0; c < view.num_handover; ++c) {
+    const VectorXc& point = view.handover(c);
+    AppendInt(out, point.size());
+    AppendComplexes(out, point, /*leading_space=*/true);
     out += '\n';
     if (!maybe_flush()) return false;
   }
@@ -577,10 +641,13 @@ std::string FormatCheckpoint(const MonodromyState& state, std::string_view finge
   std::size_t numbers =
       2 * static_cast<std::size_t>(state.base_parameters.size()) + 9 * state.loops.size();
   for (const VectorXc& rep : state.representatives) numbers += 2 * rep.size();
-  for (const PendingPath& path : state.pending) numbers += 2 * path.x.size() + 5;
+  for (const PendingPath& path : state.pending) {
+    numbers += 2 * path.x.size() + 2 * path.at_q2.size() + 6;
+  }
+  for (const VectorXc& point : state.handover) numbers += 2 * point.size() + 1;
   const std::size_t lines = static_cast<std::size_t>(state.base_parameters.size()) +
                             state.representatives.size() + state.loops.size() +
-                            state.pending.size() + 16;
+                            state.pending.size() + state.handover.size() + 20;
   std::string out;
   // Shortest round-trip doubles take at most 24 characters ("-2.2250738585072014e-308").
   out.reserve(25 * numbers + 2 * lines + 2 * fingerprint.size() + 256);

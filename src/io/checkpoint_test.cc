@@ -62,6 +62,13 @@ void ExpectSameState(const MonodromyState& a, const MonodromyState& b) {
     EXPECT_EQ(a.pending[k].accepted_steps, b.pending[k].accepted_steps);
     EXPECT_EQ(a.pending[k].rejected_steps, b.pending[k].rejected_steps);
     ExpectSameVector(a.pending[k].x, b.pending[k].x, "x");
+    ExpectSameVector(a.pending[k].at_q2, b.pending[k].at_q2, "at_q2");
+  }
+  EXPECT_EQ(a.segments_tracked, b.segments_tracked);
+  EXPECT_EQ(a.handover_loop, b.handover_loop);
+  ASSERT_EQ(a.handover.size(), b.handover.size());
+  for (std::size_t c = 0; c < a.handover.size(); ++c) {
+    ExpectSameVector(a.handover[c], b.handover[c], "handover[" + std::to_string(c) + "]");
   }
 }
 
@@ -119,8 +126,8 @@ MonodromyState MakeState(int dim = 6, int classes = 9) {
   state.path_failures = 42;
   state.elapsed_seconds = 0.1 + 0.2;
   state.pending_loop = 5;
-  const PathStatus statuses[] = {PathStatus::kSuccess, PathStatus::kSingular,
-                                 PathStatus::kDiverged, PathStatus::kStepSizeTooSmall};
+  const PathStatus statuses[] = {PathStatus::kSuccess, PathStatus::kSingular, PathStatus::kDiverged,
+                                 PathStatus::kStepSizeTooSmall};
   for (int k = 0; k < 4; ++k) {
     PendingPath path;
     path.start = 2 * k + 1;
@@ -128,10 +135,17 @@ MonodromyState MakeState(int dim = 6, int classes = 9) {
     path.x = random_vector(dim);
     path.accepted_steps = 17 * k + 3;
     path.rejected_steps = k;
+    if (k % 2 == 0) path.at_q2 = random_vector(dim);  // odd ones failed before q2
     state.pending.push_back(path);
   }
   state.pending[1].x[0] = Complex(-0.0, 1e-300);
   state.pending[3].x = VectorXc();  // a path that stopped before producing a point
+  state.segments_tracked = 345678901234;
+  state.handover_loop = 5;
+  for (int c = 0; c < classes; ++c) {
+    // Classes whose path in the previous loop failed have no handover point.
+    state.handover.push_back(c % 3 == 1 ? VectorXc() : random_vector(dim));
+  }
   return state;
 }
 
@@ -164,7 +178,7 @@ int LineStartingWith(const std::string& text, const std::string& prefix) {
 TEST(Checkpoint, RoundTripsEveryFieldBitForBit) {
   const MonodromyState state = MakeState();
   const std::string text = FormatCheckpoint(state, "system=abc seed=7");
-  EXPECT_TRUE(text.starts_with("synth-checkpoint 1\n")) << text;
+  EXPECT_TRUE(text.starts_with("synth-checkpoint 2\n")) << text;
   std::string fingerprint;
   Expected<MonodromyState> parsed = ParseCheckpoint(text, "state.ckpt", &fingerprint);
   ASSERT_TRUE(parsed.has_value()) << ToString(parsed.error());
@@ -288,8 +302,10 @@ TEST(Checkpoint, RejectsMalformedStructure) {
     std::string message_part;
   };
   const std::vector<Case> cases = {
-      {"synth-checkpoint 1", "something else", "header", "not a synth checkpoint"},
-      {"synth-checkpoint 1", "synth-checkpoint 2", "header", "unsupported checkpoint version 2"},
+      {"synth-checkpoint 2", "something else", "header", "not a synth checkpoint"},
+      {"synth-checkpoint 2", "synth-checkpoint 3", "header", "unsupported checkpoint version 3"},
+      {"handover_loop 5", "handover_loop x", "handover_loop", "found 'x'"},
+      {"\nhandover 2\n", "\nhandover 3\n", "handover[2]", "found 'end'"},
       {"stale 3", "stale three", "stale", "found 'three'"},
       {"stale 3", "stale -1", "stale", "out of range"},
       {"paths_tracked", "paths_trekked", "paths_tracked", "expected 'paths_tracked'"},
@@ -311,6 +327,38 @@ TEST(Checkpoint, RejectsMalformedStructure) {
     EXPECT_NE(parsed.error()[0].message.find(c.message_part), std::string::npos)
         << c.to << ": " << parsed.error()[0].message;
   }
+}
+
+TEST(Checkpoint, ReadsVersionOneAndDropsItsPendingPaths) {
+  // Version 1 had no segment count, no handover and no points at q2; its pending paths were
+  // tracked around loops with other random points.
+  const std::string text =
+      "synth-checkpoint 1\n"
+      "fingerprint fp\n"
+      "stale 1\n"
+      "paths_tracked 7\n"
+      "path_failures 0\n"
+      "elapsed_seconds 1.5\n"
+      "pending_loop 3\n"
+      "base_parameters 1\n"
+      "0.5 -1\n"
+      "representatives 2 1\n"
+      "1 0\n"
+      "-1 0\n"
+      "loops 1\n"
+      "1 1 1 0 1 0 2 0 0.25\n"
+      "pending 1\n"
+      "0 success 12 1 1 -1 0\n"
+      "end\n";
+  Expected<MonodromyState> parsed = ParseCheckpoint(text, "old.ckpt", nullptr);
+  ASSERT_TRUE(parsed.has_value()) << ToString(parsed.error());
+  EXPECT_EQ(parsed->representatives.size(), 2u);
+  EXPECT_EQ(parsed->loops.size(), 1u);
+  EXPECT_EQ(parsed->paths_tracked, 7);
+  EXPECT_EQ(parsed->pending_loop, 0);
+  EXPECT_TRUE(parsed->pending.empty());
+  EXPECT_EQ(parsed->handover_loop, 0);
+  EXPECT_TRUE(parsed->handover.empty());
 }
 
 TEST(Checkpoint, WritesAndReadsAFile) {

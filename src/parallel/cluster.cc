@@ -116,11 +116,13 @@ class Cluster::Leader : public RemoteTrackers {
       ByteWriter out(message.bytes);
       out.Int(count);
       out.Complexes(*pass.base);
-      out.Complexes(*pass.p1);
-      out.Complexes(*pass.p2);
+      out.Complexes(*pass.q1);
+      out.Complexes(*pass.q2);
       for (int k = 0; k < count; ++k) {
+        const LoopStart start = pass.start(indices[k]);
         out.Int(indices[k]);
-        out.Complexes(pass.start(indices[k]));
+        out.Int(start.at_q1 ? 1 : 0);
+        out.Complexes(*start.x);
       }
       MPI_Isend(message.bytes.data(), static_cast<int>(message.bytes.size()), MPI_BYTE, worker,
                 kTagBatch, MPI_COMM_WORLD, &message.request);
@@ -153,7 +155,10 @@ class Cluster::Leader : public RemoteTrackers {
         result.residual = in.Double();
         result.condition = in.Double();
         in.Complexes(result.x);
-        if (in.ok()) pass.finish(index, std::move(result));
+        VectorXc at_q2;
+        in.Complexes(at_q2);
+        const int segments = static_cast<int>(in.Int());
+        if (in.ok()) pass.finish(index, std::move(result), std::move(at_q2), segments);
       }
       if (!in.ok()) AbortOnBadMessage("result");
       --in_flight[static_cast<std::size_t>(status.MPI_SOURCE)];
@@ -237,10 +242,13 @@ void Cluster::ServeAsWorker(const Evaluator& evaluator, const TrackerOptions& op
     trackers.push_back(std::make_unique<Tracker>(evaluator, options));
   std::vector<unsigned char> bytes;
   std::vector<unsigned char> answer;
-  VectorXc base, p1, p2;
+  VectorXc base, q1, q2;
   std::vector<int> indices;
   std::vector<VectorXc> starts;
+  std::vector<char> starts_at_q1;
   std::vector<PathResult> results;
+  std::vector<VectorXc> at_q2;
+  std::vector<int> segments;
   while (true) {
     int found = 0;
     MPI_Status status;
@@ -254,23 +262,30 @@ void Cluster::ServeAsWorker(const Evaluator& evaluator, const TrackerOptions& op
     ByteReader in(bytes);
     const std::int64_t count = in.Int();
     in.Complexes(base);
-    in.Complexes(p1);
-    in.Complexes(p2);
+    in.Complexes(q1);
+    in.Complexes(q2);
     if (count < 0 || count > kPathsPerBatch) AbortOnBadMessage("batch");
-    indices.resize(static_cast<std::size_t>(count));
-    starts.resize(static_cast<std::size_t>(count));
-    results.assign(static_cast<std::size_t>(count), PathResult{});
-    for (std::int64_t k = 0; k < count; ++k) {
-      indices[static_cast<std::size_t>(k)] = static_cast<int>(in.Int());
-      in.Complexes(starts[static_cast<std::size_t>(k)]);
+    const auto n = static_cast<std::size_t>(count);
+    indices.resize(n);
+    starts.resize(n);
+    starts_at_q1.resize(n);
+    results.assign(n, PathResult{});
+    at_q2.resize(n);
+    segments.assign(n, 0);
+    for (std::size_t k = 0; k < n; ++k) {
+      indices[k] = static_cast<int>(in.Int());
+      starts_at_q1[k] = in.Int() != 0 ? 1 : 0;
+      in.Complexes(starts[k]);
     }
     if (!in.ok()) AbortOnBadMessage("batch");
 
     std::atomic<int> next{0};
     auto work = [&](int t) {
       for (int k = next.fetch_add(1); k < count; k = next.fetch_add(1)) {
-        TrackLoop(*trackers[static_cast<std::size_t>(t)], starts[static_cast<std::size_t>(k)], base,
-                  p1, p2, results[static_cast<std::size_t>(k)]);
+        const auto j = static_cast<std::size_t>(k);
+        const LoopStart start{&starts[j], starts_at_q1[j] != 0};
+        segments[j] = TrackLoop(*trackers[static_cast<std::size_t>(t)], start, base, q1, q2,
+                                results[j], at_q2[j]);
       }
     };
     std::vector<std::thread> pool;
@@ -290,6 +305,8 @@ void Cluster::ServeAsWorker(const Evaluator& evaluator, const TrackerOptions& op
       out.Double(r.residual);
       out.Double(r.condition);
       out.Complexes(r.x);
+      out.Complexes(at_q2[static_cast<std::size_t>(k)]);
+      out.Int(segments[static_cast<std::size_t>(k)]);
     }
     MPI_Send(answer.data(), static_cast<int>(answer.size()), MPI_BYTE, 0, kTagResult,
              MPI_COMM_WORLD);

@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -86,33 +88,40 @@ std::string MonodromySummary::BriefReport() const {
   std::ostringstream out;
   out << "monodromy: " << ToString(termination) << ", " << classes << " classes";
   if (orbit_size > 1) out << " (" << points << " points, orbit size " << orbit_size << ")";
-  out << ", " << loops.size() << " loops, " << paths_tracked << " paths, " << path_failures
-      << " failures, " << wall_seconds << " s";
+  out << ", " << loops.size() << " loops, " << paths_tracked << " paths (" << segments_tracked
+      << " segments), " << path_failures << " failures, " << wall_seconds << " s";
   if (!message.empty()) out << "; " << message;
   return out.str();
 }
 
-void TrackLoop(Tracker& tracker, const VectorXc& start, const VectorXc& base, const VectorXc& p1,
-               const VectorXc& p2, PathResult& result) {
+int TrackLoop(Tracker& tracker, const LoopStart& start, const VectorXc& base, const VectorXc& q1,
+              const VectorXc& q2, PathResult& result, VectorXc& at_q2) {
+  at_q2.resize(0);
   int accepted = 0;
   int rejected = 0;
-  tracker.Track(start, base, p1, result);
-  accepted += result.accepted_steps;
-  rejected += result.rejected_steps;
-  if (result.status == PathStatus::kSuccess) {
-    const VectorXc mid = result.x;
-    tracker.Track(mid, p1, p2, result);
+  int segments = 0;
+  auto segment = [&](const VectorXc& from, const VectorXc& p_from, const VectorXc& p_to) {
+    tracker.Track(from, p_from, p_to, result);
     accepted += result.accepted_steps;
     rejected += result.rejected_steps;
+    ++segments;
+  };
+  if (start.at_q1) {
+    segment(*start.x, q1, q2);
+  } else {
+    segment(*start.x, base, q1);
+    if (result.status == PathStatus::kSuccess) {
+      const VectorXc mid = result.x;
+      segment(mid, q1, q2);
+    }
   }
   if (result.status == PathStatus::kSuccess) {
-    const VectorXc mid = result.x;
-    tracker.Track(mid, p2, base, result);
-    accepted += result.accepted_steps;
-    rejected += result.rejected_steps;
+    at_q2 = result.x;
+    segment(at_q2, q2, base);
   }
   result.accepted_steps = accepted;
   result.rejected_steps = rejected;
+  return segments;
 }
 
 MonodromySolver::MonodromySolver(const PolynomialSystem& system,
@@ -121,32 +130,49 @@ MonodromySolver::MonodromySolver(const PolynomialSystem& system,
   options_.tracker.max_condition = options_.max_condition;
 }
 
+double ObservedCatchRate(const std::vector<LoopRecord>& loops) {
+  if (loops.empty()) return 1.0;
+  const double known = static_cast<double>(loops.back().known_after);
+  double found = 0;
+  double expected = 0;
+  for (const LoopRecord& r : loops) {
+    const double before = static_cast<double>(r.known_after - r.new_classes);
+    // Only the late loops say how catchable the last classes are.
+    if (2 * before < known) continue;
+    const double tracked = static_cast<double>(std::max<std::int64_t>(r.started - r.failed, 0));
+    expected += (known - before) * tracked / known;
+    found += static_cast<double>(r.new_classes);
+  }
+  if (!(expected > 0)) return 1.0;
+  return std::min(1.0, found / expected);
+}
+
 bool MonodromySolver::StaleLoopsSuffice() const {
   if (stale_ < options_.stale_loops) return false;
   if (options_.stale_miss_bound <= 0) return true;
   // A state handed in as finished (a warm start) has stale loops without records.
   if (stale_ > static_cast<int>(loops_.size())) return true;
+  const double rate = ObservedCatchRate(loops_);
   double miss = 1.0;
   for (int k = 1; k <= stale_; ++k) {
     const LoopRecord& r = loops_[loops_.size() - static_cast<std::size_t>(k)];
     const double known = static_cast<double>(r.known_after);
-    const double unseen = static_cast<double>(r.failed + (r.known_after - r.started) + 1);
-    miss *= std::min(1.0, unseen / (known + 1.0));
+    const double tracked = static_cast<double>(std::max<std::int64_t>(r.started - r.failed, 0));
+    miss *= std::clamp(1.0 - rate * tracked / (known + 1.0), 0.0, 1.0);
   }
   return miss <= options_.stale_miss_bound;
 }
 
-MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
-  RandomStream rng(options_.seed, 1000 + static_cast<std::uint64_t>(loop_index));
+VectorXc MonodromySolver::LoopPoint(int j) const {
+  RandomStream rng(options_.seed, 1000 + static_cast<std::uint64_t>(j));
   const Eigen::VectorXd scales = RandomPointScales(base_, options_.loop_scale_floor);
-  Loop loop;
-  loop.p1.resize(scales.size());
-  loop.p2.resize(scales.size());
-  for (Eigen::Index i = 0; i < scales.size(); ++i) {
-    loop.p1[i] = scales[i] * rng.ComplexNormal();
-    loop.p2[i] = scales[i] * rng.ComplexNormal();
-  }
-  return loop;
+  VectorXc q(scales.size());
+  for (Eigen::Index i = 0; i < scales.size(); ++i) q[i] = scales[i] * rng.ComplexNormal();
+  return q;
+}
+
+MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
+  return Loop{LoopPoint(loop_index), LoopPoint(loop_index + 1)};
 }
 
 Eigen::VectorXd RandomPointScales(const VectorXc& base, double floor_fraction) {
@@ -173,6 +199,9 @@ MonodromyState MonodromySolver::State() const {
   state.elapsed_seconds = elapsed_before_;
   state.pending_loop = pending_loop_;
   state.pending = pending_;
+  state.segments_tracked = segments_tracked_;
+  state.handover_loop = handover_loop_;
+  state.handover = handover_;
   return state;
 }
 
@@ -192,9 +221,13 @@ MonodromyState MonodromyStateView::ToState() const {
   state.pending.reserve(static_cast<std::size_t>(num_pending));
   for (std::int64_t i = 0; i < num_pending; ++i) {
     const PendingPathRef path = pending(i);
-    state.pending.push_back(
-        {path.start, path.status, *path.x, path.accepted_steps, path.rejected_steps});
+    state.pending.push_back({path.start, path.status, *path.x, path.accepted_steps,
+                             path.rejected_steps, path.at_q2 ? *path.at_q2 : VectorXc()});
   }
+  state.segments_tracked = segments_tracked;
+  state.handover_loop = handover_loop;
+  state.handover.reserve(static_cast<std::size_t>(num_handover));
+  for (std::int64_t c = 0; c < num_handover; ++c) state.handover.push_back(handover(c));
   return state;
 }
 
@@ -214,8 +247,14 @@ MonodromyStateView ViewOf(const MonodromyState& state) {
   view.num_pending = static_cast<std::int64_t>(state.pending.size());
   view.pending = [&state](std::int64_t i) {
     const PendingPath& path = state.pending[static_cast<std::size_t>(i)];
-    return PendingPathRef{path.start, path.status, &path.x, path.accepted_steps,
-                          path.rejected_steps};
+    return PendingPathRef{path.start,          path.status,         &path.x,
+                          path.accepted_steps, path.rejected_steps, &path.at_q2};
+  };
+  view.segments_tracked = state.segments_tracked;
+  view.handover_loop = state.handover_loop;
+  view.num_handover = static_cast<std::int64_t>(state.handover.size());
+  view.handover = [&state](std::int64_t c) -> const VectorXc& {
+    return state.handover[static_cast<std::size_t>(c)];
   };
   return view;
 }
@@ -238,8 +277,14 @@ MonodromyStateView MonodromySolver::View() const {
   view.num_pending = static_cast<std::int64_t>(pending_.size());
   view.pending = [this](std::int64_t i) {
     const PendingPath& path = pending_[static_cast<std::size_t>(i)];
-    return PendingPathRef{path.start, path.status, &path.x, path.accepted_steps,
-                          path.rejected_steps};
+    return PendingPathRef{path.start,          path.status,         &path.x,
+                          path.accepted_steps, path.rejected_steps, &path.at_q2};
+  };
+  view.segments_tracked = segments_tracked_;
+  view.handover_loop = handover_loop_;
+  view.num_handover = static_cast<std::int64_t>(handover_.size());
+  view.handover = [this](std::int64_t c) -> const VectorXc& {
+    return handover_[static_cast<std::size_t>(c)];
   };
   return view;
 }
@@ -257,6 +302,9 @@ MonodromySummary MonodromySolver::Solve(const VectorXc& base_parameters,
   elapsed_before_ = 0;
   pending_loop_ = 0;
   pending_.clear();
+  segments_tracked_ = 0;
+  handover_loop_ = 0;
+  handover_.clear();
   Tracker tracker(evaluator_, options_.tracker);
   for (const VectorXc& start : starts) {
     VectorXc x = start;
@@ -293,6 +341,12 @@ MonodromySummary MonodromySolver::Resume(const MonodromyState& state,
   elapsed_before_ = state.elapsed_seconds;
   pending_loop_ = state.pending_loop;
   pending_ = state.pending;
+  segments_tracked_ = state.segments_tracked;
+  handover_loop_ = state.handover_loop;
+  handover_ = state.handover;
+  // Handovers belong to the classes in the state's order; a state whose classes merged on
+  // reading (a different tolerance) cannot use them.
+  if (static_cast<int>(handover_.size()) != solutions_->num_classes()) handover_.clear();
   return Run(callbacks, interrupt);
 }
 
@@ -321,6 +375,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     summary.points = solutions_->num_points();
     summary.orbit_size = solutions_->orbit_size();
     summary.paths_tracked = paths_tracked_;
+    summary.segments_tracked = segments_tracked_;
     summary.path_failures = path_failures_;
     summary.wall_seconds = elapsed();
     return summary;
@@ -356,22 +411,33 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     const Loop loop = MakeLoop(loop_index);
     // The starts are the representatives of the classes known now, read in place: the set
     // does not change until the pass is over (a copy would double the memory of a large run).
+    // A class that the previous loop's last segment reached starts from that segment's point
+    // at q1 instead.
     const int num_starts = solutions_->num_classes();
-    auto start = [this](int i) -> const VectorXc& { return solutions_->representative(i); };
+    const bool has_handover = handover_loop_ == loop_index;
+    auto start = [this, has_handover](int i) -> LoopStart {
+      if (has_handover && i < static_cast<int>(handover_.size()) &&
+          handover_[static_cast<std::size_t>(i)].size() > 0) {
+        return {&handover_[static_cast<std::size_t>(i)], true};
+      }
+      return {&solutions_->representative(i), false};
+    };
 
     std::vector<PathResult> results(static_cast<std::size_t>(num_starts));
+    std::vector<VectorXc> at_q2(static_cast<std::size_t>(num_starts));
     std::unique_ptr<std::atomic<char>[]> done(
         new std::atomic<char>[static_cast<std::size_t>(num_starts)]);
     for (int i = 0; i < num_starts; ++i) done[static_cast<std::size_t>(i)].store(0);
     std::int64_t already_done = 0;
     if (pending_loop_ == loop_index) {
-      for (const PendingPath& path : pending_) {
+      for (PendingPath& path : pending_) {
         if (path.start < 0 || path.start >= num_starts) continue;
         PathResult& r = results[static_cast<std::size_t>(path.start)];
         r.status = path.status;
-        r.x = path.x;
+        r.x = std::move(path.x);
         r.accepted_steps = path.accepted_steps;
         r.rejected_steps = path.rejected_steps;
+        at_q2[static_cast<std::size_t>(path.start)] = std::move(path.at_q2);
         done[static_cast<std::size_t>(path.start)].store(1);
         ++already_done;
       }
@@ -382,7 +448,18 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     std::atomic<int> next{0};
     std::atomic<std::int64_t> completed{already_done};
     std::atomic<std::int64_t> failed_so_far{0};
+    std::atomic<std::int64_t> segments{0};
     std::atomic<bool> stop_workers{false};
+    // The last path of a pass wakes the waiting loop below at once (instead of at its next
+    // poll), so that no pass ends with the cores idle.
+    std::mutex pass_mutex;
+    std::condition_variable pass_done;
+    auto count_completed = [&]() {
+      if (completed.fetch_add(1) + 1 >= num_starts) {
+        const std::lock_guard<std::mutex> lock(pass_mutex);
+        pass_done.notify_all();
+      }
+    };
     auto worker = [&](int t) {
       Tracker& tracker = *trackers[static_cast<std::size_t>(t)];
       while (!stop_workers.load(std::memory_order_relaxed)) {
@@ -390,10 +467,11 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         if (i >= num_starts) break;
         if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
         PathResult& r = results[static_cast<std::size_t>(i)];
-        TrackLoop(tracker, start(i), base_, loop.p1, loop.p2, r);
+        segments.fetch_add(TrackLoop(tracker, start(i), base_, loop.q1, loop.q2, r,
+                                     at_q2[static_cast<std::size_t>(i)]));
         if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
         done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
-        completed.fetch_add(1);
+        count_completed();
       }
     };
     std::vector<std::thread> pool;
@@ -403,8 +481,8 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       LoopPass pass;
       pass.loop = loop_index;
       pass.base = &base_;
-      pass.p1 = &loop.p1;
-      pass.p2 = &loop.p2;
+      pass.q1 = &loop.q1;
+      pass.q2 = &loop.q2;
       pass.start = start;
       pass.claim = [&](int max, int* indices) {
         int count = 0;
@@ -416,18 +494,24 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         }
         return count;
       };
-      pass.finish = [&](int i, PathResult&& r) {
+      pass.finish = [&](int i, PathResult&& r, VectorXc&& point_at_q2, int path_segments) {
         if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
+        segments.fetch_add(path_segments);
         results[static_cast<std::size_t>(i)] = std::move(r);
+        at_q2[static_cast<std::size_t>(i)] = std::move(point_at_q2);
         done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
-        completed.fetch_add(1);
+        count_completed();
       };
       pool.emplace_back([this, pass = std::move(pass)]() { remote_->TrackPass(pass); });
     }
     auto last_callback = Clock::now();
     bool aborted = false;
     while (completed.load() < num_starts) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      {
+        std::unique_lock<std::mutex> lock(pass_mutex);
+        pass_done.wait_for(lock, std::chrono::milliseconds(20),
+                           [&]() { return completed.load() >= num_starts; });
+      }
       if (!aborted && (interrupted() || out_of_time())) {
         stop_workers.store(true);
         aborted = true;
@@ -455,12 +539,18 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
           }
           MonodromyStateView view = View();
           view.elapsed_seconds = elapsed();
+          view.segments_tracked = segments_tracked_ + segments.load();
           view.pending_loop = loop_index;
           view.num_pending = static_cast<std::int64_t>(finished.size());
           view.pending = [&](std::int64_t k) {
             const int i = finished[static_cast<std::size_t>(k)];
             const PathResult& r = results[static_cast<std::size_t>(i)];
-            return PendingPathRef{i, r.status, &r.x, r.accepted_steps, r.rejected_steps};
+            return PendingPathRef{i,
+                                  r.status,
+                                  &r.x,
+                                  r.accepted_steps,
+                                  r.rejected_steps,
+                                  &at_q2[static_cast<std::size_t>(i)]};
           };
           callbacks.on_checkpoint(view);
         }
@@ -468,13 +558,15 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       if (aborted) break;
     }
     for (std::thread& th : pool) th.join();
+    segments_tracked_ += segments.load();
     if (aborted) {
       pending_loop_ = loop_index;
       pending_.clear();
       for (int i = 0; i < num_starts; ++i) {
         if (!done[static_cast<std::size_t>(i)].load()) continue;
         PathResult& r = results[static_cast<std::size_t>(i)];
-        pending_.push_back({i, r.status, std::move(r.x), r.accepted_steps, r.rejected_steps});
+        pending_.push_back({i, r.status, std::move(r.x), r.accepted_steps, r.rejected_steps,
+                            std::move(at_q2[static_cast<std::size_t>(i)])});
       }
       checkpoint();
       return finish(interrupted() ? MonodromyTermination::kInterrupted
@@ -511,8 +603,11 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       if (round == 0) {
         record.jumps = static_cast<std::int64_t>(colliding.size());
         for (int i : colliding) {
-          TrackLoop(strict_tracker, start(i), base_, loop.p1, loop.p2,
-                    results[static_cast<std::size_t>(i)]);
+          // The whole triangle from the representative: a handover's segment is suspect too.
+          const LoopStart from_base{&solutions_->representative(i), false};
+          segments_tracked_ +=
+              TrackLoop(strict_tracker, from_base, base_, loop.q1, loop.q2,
+                        results[static_cast<std::size_t>(i)], at_q2[static_cast<std::size_t>(i)]);
           ++extra_paths;
           end_class[static_cast<std::size_t>(i)] = classify(i);
         }
@@ -539,6 +634,14 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     }
     record.known_after = solutions_->num_classes();
     record.new_classes = record.known_after - num_starts;
+    // The next loop starts at q_{k+1} for every class this loop's last segment reached.
+    handover_.assign(static_cast<std::size_t>(record.known_after), VectorXc());
+    for (int i = 0; i < num_starts; ++i) {
+      const int c = end_class[static_cast<std::size_t>(i)];
+      if (c >= 0)
+        handover_[static_cast<std::size_t>(c)] = std::move(at_q2[static_cast<std::size_t>(i)]);
+    }
+    handover_loop_ = loop_index + 1;
     record.seconds = SecondsSince(loop_t0);
     loops_.push_back(record);
     stale_ = record.new_classes == 0 ? stale_ + 1 : 0;

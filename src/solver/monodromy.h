@@ -1,19 +1,28 @@
 // Monodromy solving: from one solution of F(x; p*) = 0, find the others by tracking known
-// solutions around random loops p* → p1 → p2 → p* in parameter space (Duff et al. 2019,
-// "Solving polynomial systems via homotopy continuation and monodromy"; the loop statistics
-// follow Hauenstein & Sherman 2020, "Using monodromy to statistically estimate the number of
-// solutions").
+// solutions around random loops in parameter space (Duff et al. 2019, "Solving polynomial
+// systems via homotopy continuation and monodromy"; the loop statistics follow Hauenstein &
+// Sherman 2020, "Using monodromy to statistically estimate the number of solutions").
+//
+// Loop k is the triangle p* → q_k → q_{k+1} → p*, with random points q_1, q_2, ... drawn from
+// RandomStream(seed, 1000 + j). Consecutive loops share the segment between p* and q_{k+1}:
+// loop k tracks it from q_{k+1} to p*, loop k+1 from p* to q_{k+1}. The solution curve over a
+// segment is the same in both directions, so for every class that loop k's last segment
+// reached, loop k+1 starts at that segment's point at q_{k+1} (the "handover") instead of
+// tracking p* → q_{k+1} again. Each loop is still a fresh triangle (its point q_{k+2} is new),
+// so its permutation of the classes is as random as before, at about two segments per path
+// instead of three.
 //
 // Loop k is created with the classes known at that moment as its marked set S; its first (and
-// only) pass tracks one representative of each class of S around the loop. E is the set of
-// distinct end classes of successful paths and R = #(S ∩ E). Every loop's random points come
-// from RandomStream(seed, loop index), all paths of a pass are independent, and results are
-// merged in start order after the pass: the outcome is a function of the seed alone, not of
-// the number of threads or their scheduling.
+// only) pass tracks one point of each class of S around the loop (the representative, or the
+// handed-over point of the class). E is the set of distinct end classes of successful paths
+// and R = #(S ∩ E). All paths of a pass are independent, and results are merged in start order
+// after the pass: the outcome is a function of the seed alone, not of the number of threads or
+// their scheduling.
 //
 // Jump detection: a loop permutes the classes, so two starts that end in one class reveal a
-// path jump; both are re-tracked with stricter step control, and if they still collide all
-// but the first are counted as failed (excluded from E).
+// path jump; both are re-tracked around the whole triangle from their representatives with
+// stricter step control, and if they still collide all but the first are counted as failed
+// (excluded from E).
 #pragma once
 
 #include "src/core/types.h"
@@ -49,16 +58,19 @@ struct MonodromyOptions {
   std::uint64_t seed = 1;
   // Worker threads; 0 means all hardware threads.
   int threads = 0;
-  // Stop after this many consecutive loops that found nothing new (see stale_miss_bound).
-  int stale_loops = 5;
+  // Stop after at least this many consecutive loops that found nothing new, once they also
+  // make a missed class unlikely (stale_miss_bound).
+  int stale_loops = 2;
   // With b > 0, the trailing stale loops stop the run only once they make a missed class
   // unlikely. Under the model of a loop as a random permutation of the classes (the model of
   // the capture-recapture estimates), a loop that tracks S of the K known classes, f of its
   // paths failing, finds nothing while one class is still missing with probability
-  // (f + K − S + 1)/(K + 1) (the missing class's preimage is untracked, failed, or itself), and
-  // less when more are missing. The run stops when the product of these over the trailing
-  // stale loops is at most b (and at least stale_loops of them ran). 0 = stale_loops alone.
-  double stale_miss_bound = 0;
+  // 1 − (S − f)/(K + 1) (the missing class's preimage is untracked, failed, or itself), and
+  // less when more are missing. Some classes are harder to reach than the model says (late
+  // loops find fewer new classes than it predicts), so (S − f)/(K + 1) is multiplied by the
+  // catch rate the run itself showed (ObservedCatchRate). The run stops when the product of
+  // these over the trailing stale loops is at most b. 0 = stale_loops alone.
+  double stale_miss_bound = 1e-3;
   // Stop once this many points (classes × orbits) are known; 0 = no target.
   std::int64_t target_count = 0;
   // Wall-clock limit in seconds; 0 = none.
@@ -100,6 +112,7 @@ struct PendingPath {
   VectorXc x;
   int accepted_steps = 0;
   int rejected_steps = 0;
+  VectorXc at_q2;  // the path's point at the loop's second point (empty if it failed before)
 };
 
 // Everything needed to continue a run: written by the caller at checkpoints.
@@ -113,6 +126,11 @@ struct MonodromyState {
   double elapsed_seconds = 0;  // wall time of earlier sessions
   int pending_loop = 0;        // loop of `pending` (0 = none)
   std::vector<PendingPath> pending;
+  std::int64_t segments_tracked = 0;
+  // handover[c]: the point at the first point of loop `handover_loop` from which the straight
+  // segment to p* reaches class c (empty: none, the class is tracked from p*).
+  int handover_loop = 0;
+  std::vector<VectorXc> handover;
 };
 
 // A pass's finished path as a checkpoint sees it, pointing into the pass's results.
@@ -122,6 +140,7 @@ struct PendingPathRef {
   const VectorXc* x = nullptr;
   int accepted_steps = 0;
   int rejected_steps = 0;
+  const VectorXc* at_q2 = nullptr;
 };
 
 // A MonodromyState read in place: the representatives come from the solution set and a pass's
@@ -140,6 +159,10 @@ struct MonodromyStateView {
   int pending_loop = 0;
   std::int64_t num_pending = 0;
   std::function<PendingPathRef(std::int64_t)> pending;
+  std::int64_t segments_tracked = 0;
+  int handover_loop = 0;
+  std::int64_t num_handover = 0;
+  std::function<const VectorXc&(std::int64_t)> handover;
 
   // An owned copy (for tests and small states).
   MonodromyState ToState() const;
@@ -155,7 +178,8 @@ struct MonodromySummary {
   std::int64_t classes = 0;
   std::int64_t points = 0;
   int orbit_size = 1;
-  std::int64_t paths_tracked = 0;
+  std::int64_t paths_tracked = 0;     // paths around whole loops
+  std::int64_t segments_tracked = 0;  // straight segments tracked (handovers save one each)
   std::int64_t path_failures = 0;
   std::uint64_t seed = 0;
   int threads = 0;
@@ -182,18 +206,26 @@ struct MonodromyCallbacks {
   std::function<void(const MonodromyStateView&)> on_checkpoint;
 };
 
+// Where a path of a pass starts: at p* (x is a class representative) or, with a handover, at
+// the loop's first point q1.
+struct LoopStart {
+  const VectorXc* x = nullptr;
+  bool at_q1 = false;
+};
+
 // One pass of a loop, as the solver hands it to trackers outside this process.
 struct LoopPass {
   int loop = 0;
   const VectorXc* base = nullptr;
-  const VectorXc* p1 = nullptr;
-  const VectorXc* p2 = nullptr;
-  std::function<const VectorXc&(int)> start;
+  const VectorXc* q1 = nullptr;
+  const VectorXc* q2 = nullptr;
+  std::function<LoopStart(int)> start;
   // Claims up to `max` paths nobody has taken yet and writes their indices; 0 when the pass is
   // finished or being stopped. Thread-safe.
   std::function<int(int max, int* indices)> claim;
-  // Stores the result of a claimed path (each index once). Thread-safe.
-  std::function<void(int index, PathResult&& result)> finish;
+  // Stores the result of a claimed path, its point at q2 and the number of segments TrackLoop
+  // tracked (each index once). Thread-safe.
+  std::function<void(int index, PathResult&& result, VectorXc&& at_q2, int segments)> finish;
 };
 
 // Trackers in other processes (e.g. MPI ranks). During each pass the solver calls TrackPass on
@@ -236,8 +268,10 @@ class MonodromySolver {
 
  private:
   struct Loop {
-    VectorXc p1, p2;
+    VectorXc q1, q2;
   };
+  // The random point q_j; loop k is p* → q_k → q_{k+1} → p*.
+  VectorXc LoopPoint(int j) const;
   Loop MakeLoop(int loop_index) const;
   // The trailing stale loops are enough to stop (stale_loops and stale_miss_bound).
   bool StaleLoopsSuffice() const;
@@ -256,16 +290,30 @@ class MonodromySolver {
   double elapsed_before_ = 0;
   int pending_loop_ = 0;
   std::vector<PendingPath> pending_;
+  std::int64_t segments_tracked_ = 0;
+  int handover_loop_ = 0;
+  std::vector<VectorXc> handover_;
   RemoteTrackers* remote_ = nullptr;
 };
+
+// How catchable the last classes were, relative to the random-permutation model: over the loops
+// that started with at least half of the classes known at the end, the classes they found
+// divided by the m·(S − f)/N the model expects (m = N − K missing before the loop, N = known at
+// the end), at most 1; 1 when no loop qualifies. Alt's problem gives about 0.97-1 (late loops
+// find what the model predicts); the five-point four-bar's W′ about 0.6, because a few of its
+// points are reached by few loops.
+double ObservedCatchRate(const std::vector<LoopRecord>& loops);
 
 // The scale of each parameter for random points near p* (monodromy's loop points, the trace
 // test's and the cache's random point): |p*_i|, floored at floor_fraction times the
 // root-mean-square of p* (so that parameters that are 0 at p* still move), and at 1e-12.
 Eigen::VectorXd RandomPointScales(const VectorXc& base, double floor_fraction);
 
-// Tracks x around the loop p* → p1 → p2 → p* with `tracker`; the result's x is the endpoint.
-void TrackLoop(Tracker& tracker, const VectorXc& start, const VectorXc& base, const VectorXc& p1,
-               const VectorXc& p2, PathResult& result);
+// Tracks a path around the loop p* → q1 → q2 → p* with `tracker`, from start.x at p* or, when
+// start.at_q1, from start.x at q1 (skipping the first segment). The result's x is the
+// endpoint; at_q2 receives the path's point at q2 (left empty if it failed before). Returns
+// the number of segments tracked.
+int TrackLoop(Tracker& tracker, const LoopStart& start, const VectorXc& base, const VectorXc& q1,
+              const VectorXc& q2, PathResult& result, VectorXc& at_q2);
 
 }  // namespace synth

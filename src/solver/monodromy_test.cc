@@ -154,6 +154,94 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
     EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured);
   }
   EXPECT_EQ(resumed.points, 64);
+  EXPECT_EQ(resumed.segments_tracked, full_summary.segments_tracked);
+  for (int i = 0; i < full.solutions().num_points(); ++i) {
+    EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
+  }
+}
+
+TEST(Monodromy, ConsecutiveLoopsShareASegment) {
+  // Loop k+1 starts where loop k's last segment began, for every class that segment reached:
+  // about two segments per path instead of three. A handover point that belonged to another
+  // class, or to no solution, would show as failed paths, collisions or a short count.
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const StartPair pair = AffineStartPairOf(system, 3);
+  MonodromySolver solver(system, {}, OptionsWith(3, 2));
+  const MonodromySummary summary = solver.Solve(pair.p, {pair.x}, {});
+  EXPECT_EQ(summary.points, 64);
+  std::int64_t jumps = 0;
+  std::int64_t reached_before = 0;  // classes the previous loop's last segment reached
+  std::int64_t fresh_starts = 0;    // paths that start at p*
+  for (const LoopRecord& r : summary.loops) {
+    jumps += r.jumps;
+    fresh_starts += r.started - reached_before;
+    reached_before = r.ended;
+  }
+  EXPECT_EQ(summary.path_failures, 0);
+  EXPECT_EQ(jumps, 0);
+  // Every path tracks q1 → q2 → p*, and those that start at p* also p* → q1.
+  EXPECT_EQ(summary.segments_tracked, 2 * summary.paths_tracked + fresh_starts);
+  EXPECT_LT(summary.segments_tracked, 5 * summary.paths_tracked / 2);
+}
+
+LoopRecord Loop(int loop, std::int64_t started, std::int64_t new_classes, std::int64_t failed) {
+  LoopRecord r;
+  r.loop = loop;
+  r.started = started;
+  r.new_classes = new_classes;
+  r.failed = failed;
+  r.known_after = started + new_classes;
+  r.ended = started - failed;
+  r.recaptured = r.ended - new_classes;
+  return r;
+}
+
+TEST(ObservedCatchRate, ComparesTheLateLoopsWithTheRandomPermutationModel) {
+  EXPECT_EQ(ObservedCatchRate({}), 1.0);
+  // The end of Alt's seed-1 log: loops that start from at least 721 of 1442 classes.
+  const std::vector<LoopRecord> alt = {Loop(10, 439, 300, 1),  Loop(11, 739, 348, 1),
+                                       Loop(12, 1087, 258, 0), Loop(13, 1345, 90, 0),
+                                       Loop(14, 1435, 7, 0),   Loop(15, 1442, 0, 0)};
+  // Expected 703·738/1442 + 355·1087/1442 + 97·1345/1442 + 7·1435/1442 = 724.8; found 703.
+  const double alt_expected = (703 * 738.0 + 355 * 1087.0 + 97 * 1345.0 + 7 * 1435.0) / 1442.0;
+  EXPECT_NEAR(ObservedCatchRate(alt), 703.0 / alt_expected, 1e-12);
+  EXPECT_NEAR(ObservedCatchRate(alt), 0.970, 1e-3);
+  // A tail that finds few of the last points: 945 → 952 in four loops of 945..951 starts.
+  const std::vector<LoopRecord> uneven = {Loop(15, 945, 3, 0), Loop(16, 948, 1, 0),
+                                          Loop(17, 949, 1, 0), Loop(18, 950, 2, 0)};
+  const double expected = (7 * 945.0 + 4 * 948.0 + 3 * 949.0 + 2 * 950.0) / 952.0;
+  EXPECT_NEAR(ObservedCatchRate(uneven), 7.0 / expected, 1e-12);
+  // More found than expected is capped at the model.
+  EXPECT_EQ(ObservedCatchRate({Loop(1, 10, 10, 0)}), 1.0);
+}
+
+TEST(Monodromy, StopsLaterWhenTheLastClassesWereHardToCatch) {
+  // Three stale loops on 100 classes, after a late loop that found all it could, and after late
+  // loops that found 50 of the 74.2 classes the model expects (catch rate 0.67, so each stale
+  // loop counts as a miss with probability 0.34): the bound 1e-3 is met by the first log only.
+  MonodromyOptions options;
+  options.stale_loops = 1;
+  options.stale_miss_bound = 1e-3;
+  options.threads = 1;
+  auto stops = [&](std::vector<LoopRecord> loops) {
+    MonodromyState state;
+    state.base_parameters = VectorXc::Zero(1);
+    for (int i = 0; i < 3; ++i)
+      loops.push_back(Loop(static_cast<int>(loops.size()) + 1, 100, 0, 0));
+    state.loops = loops;
+    state.stale = 3;
+    PolynomialSystem system;
+    system.variables = {"x"};
+    system.parameters = {"a"};
+    system.equations.push_back(
+        *ParseExpression("x^2 - a", system.variables, system.parameters, *system.pool));
+    state.base_parameters[0] = Complex(4, 0);
+    state.representatives = {VectorXc::Constant(1, Complex(2, 0))};
+    MonodromySolver solver(system, {}, options);
+    return solver.Resume(state, {}).loops.size() == loops.size();
+  };
+  EXPECT_TRUE(stops({Loop(1, 50, 50, 0)}));
+  EXPECT_FALSE(stops({Loop(1, 50, 4, 0), Loop(2, 54, 4, 0), Loop(3, 58, 42, 0)}));
 }
 
 // Remote trackers stand-in: tracks what it claims on its own thread, in batches, as an MPI
@@ -167,8 +255,10 @@ class InProcessRemote : public RemoteTrackers {
     for (int count = pass.claim(4, indices); count > 0; count = pass.claim(4, indices)) {
       for (int k = 0; k < count; ++k) {
         PathResult result;
-        TrackLoop(tracker_, pass.start(indices[k]), *pass.base, *pass.p1, *pass.p2, result);
-        pass.finish(indices[k], std::move(result));
+        VectorXc at_q2;
+        const int segments = TrackLoop(tracker_, pass.start(indices[k]), *pass.base, *pass.q1,
+                                       *pass.q2, result, at_q2);
+        pass.finish(indices[k], std::move(result), std::move(at_q2), segments);
         ++paths_;
       }
     }

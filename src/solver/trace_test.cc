@@ -250,6 +250,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     pencil_failures = 0;
     VectorXc sum0 = VectorXc::Zero(n + 1), sum1 = sum0, sum2 = sum0;
     double size = 0;
+    double bending = 0;
     for (std::size_t k = 0; k < points.size(); ++k) {
       if (!ok[k]) {
         ++pencil_failures;
@@ -259,6 +260,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
       sum1 += at1[k];
       sum2 += at2[k];
       size += std::max({points[k].norm(), at1[k].norm(), at2[k].norm()});
+      bending += ((at2[k] - points[k]) - (t2 / t1) * (at1[k] - points[k])).norm();
     }
     // Endpoints of one fibre must be distinct; a collision means a path jumped.
     for (const std::vector<VectorXc>* fibre : {&at1, &at2}) {
@@ -280,7 +282,10 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     }
     const VectorXc defect = (sum2 - sum0) - (t2 / t1) * (sum1 - sum0);
     result.residual = defect.norm() / std::max(size, 1e-300);
-    result.passed = pencil_failures == 0 && jumps == 0 && result.residual < options.pass_threshold;
+    result.bending_residual = defect.norm() / std::max(bending, 1e-300);
+    result.passed = pencil_failures == 0 && jumps == 0 &&
+                    result.residual < options.pass_threshold &&
+                    result.bending_residual < options.pass_threshold;
   };
   evaluate();
 

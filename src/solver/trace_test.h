@@ -32,8 +32,10 @@ struct TraceTestOptions {
   std::vector<int> direction_parameters;
   // Variable whose (randomly scaled) value defines ℓ(x) = c·x_k − 1; -1 = random linear form.
   int form_variable = -1;
-  // Residual below which the set is declared complete.
-  double pass_threshold = 1e-8;
+  // The set is declared complete when both residuals are below this. Complete sets give
+  // 1e-15 to 1e-11 on the Σ‖point‖ scale; a W′ missing one small point among large ones gave
+  // 8.8e-12 there and 2.1e-10 on the bending scale (docs/certificates.md).
+  double pass_threshold = 1e-10;
   // Monodromy for W′.
   MonodromyOptions monodromy;
   // When the test fails although every pencil path succeeded, the W′ search continues (as
@@ -46,7 +48,10 @@ struct TraceTestOptions {
 struct TraceTestResult {
   bool performed = false;
   bool passed = false;
-  double residual = 0;               // linearity defect relative to Σ‖point‖
+  double residual = 0;  // linearity defect relative to Σ‖point‖
+  // The same defect relative to Σ‖d_k‖, d_k the k-th point's own departure from linear
+  // motion: a missing point of small norm shows here as ‖d_z‖/Σ‖d_k‖ however large the others.
+  double bending_residual = 0;
   std::int64_t solutions = 0;        // #W
   std::int64_t other_solutions = 0;  // #W′
   std::int64_t paths_tracked = 0;    // pencil paths plus W′ monodromy paths
