@@ -1,6 +1,7 @@
 // Monodromy on a mechanism problem at a random complex instance, modulo its symmetries: the
-// loop log, the Schnabel estimate (window 3) at the first loop where half of the known count
-// is found, wall and CPU time, and paths tracked.
+// loop log, the Schnabel estimate (window 3) at the first loop that ended with half of the
+// known count found and at the first that ran with half known, each with its Cramér–Rao bound,
+// wall and CPU time, and paths tracked.
 //
 //   build/bench/mechanism_monodromy PROBLEM [seed] [threads] [max_loops] [checkpoint]
 //
@@ -111,9 +112,13 @@ int main(int argc, char** argv) {
                 static_cast<long long>(resumed->representatives.size()),
                 static_cast<long long>(resumed->paths_tracked));
   }
-  bool reported_half = false;
+  bool reported_half = false;         // the first loop that ended with half known
+  bool reported_half_marked = false;  // the first loop that ran with half known (its S)
   if (resumed) {
-    for (const LoopRecord& r : resumed->loops) reported_half |= 2 * r.known_after >= known;
+    for (const LoopRecord& r : resumed->loops) {
+      reported_half |= 2 * r.known_after >= known;
+      reported_half_marked |= 2 * r.started >= known;
+    }
   }
   MonodromyCallbacks callbacks;
   callbacks.on_loop = [&](const LoopRecord& r, const SolutionSet&) {
@@ -130,16 +135,26 @@ int main(int argc, char** argv) {
                   std::isfinite(e.schnabel.high) ? std::to_string(e.schnabel.high).c_str() : "inf");
     }
     std::printf("\n");
-    if (!reported_half && 2 * r.known_after >= known) {
-      reported_half = true;
-      // No unbiased estimate from these loops can have a smaller standard deviation.
+    // The estimate at half, in both readings of "the loop where half are known": the first
+    // loop that ended with half known, and the first that ran with half known (its marked set
+    // S; the paper's "the 10th loop in which only 52% of the solutions are known"). No unbiased
+    // estimate from the loops so far can have a smaller standard deviation than the bound.
+    auto report = [&](const char* which) {
       const double bound = CramerRaoStandardDeviation(counts, known);
       std::printf(
-          "  first loop with half of the %lld classes known: Schnabel %.1f, %+.2f%% "
+          "  first loop %s half of the %lld classes known: loop %d, Schnabel %.1f, %+.2f%% "
           "(Cramer-Rao s.d. from loops 1-%d: %.1f, %.2f%%)\n",
-          static_cast<long long>(known), e.schnabel.value,
+          which, static_cast<long long>(known), r.loop, e.schnabel.value,
           100.0 * (e.schnabel.value - static_cast<double>(known)) / static_cast<double>(known),
           r.loop, bound, 100.0 * bound / static_cast<double>(known));
+    };
+    if (!reported_half && 2 * r.known_after >= known) {
+      reported_half = true;
+      report("that ended with");
+    }
+    if (!reported_half_marked && 2 * r.started >= known) {
+      reported_half_marked = true;
+      report("that ran with");
     }
     std::fflush(stdout);
     // A literature count, once reached, needs no further loops; estimated counts do.
