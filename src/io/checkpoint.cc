@@ -120,6 +120,9 @@ class CheckpointParser {
   // A count for `items` whose lines follow: at most one item per remaining byte, so that a
   // corrupted count cannot make the reader allocate more than the file could describe.
   bool ReadCount(std::string_view items, std::int64_t bytes_per_item, std::int64_t* count);
+  // Enters section `keyword` and reads its line "keyword COUNT" (see ReadCount).
+  bool ReadSectionCount(std::string_view keyword, std::string_view items,
+                        std::int64_t bytes_per_item, std::int64_t* count);
   // A line "name INT" with INT in [min, max].
   bool ReadScalarLine(std::string_view name, std::int64_t min, std::int64_t max, std::int64_t* out);
 
@@ -276,6 +279,14 @@ bool CheckpointParser::ReadScalarLine(std::string_view name, std::int64_t min, s
          ReadInt(name, min, max, out) && ExpectEndOfLine();
 }
 
+bool CheckpointParser::ReadSectionCount(std::string_view keyword, std::string_view items,
+                                        std::int64_t bytes_per_item, std::int64_t* count) {
+  section_ = keyword;
+  index_ = -1;
+  return NextLine("'" + std::string(keyword) + " <count>'") && ExpectKeyword(keyword) &&
+         ReadCount(items, bytes_per_item, count) && ExpectEndOfLine();
+}
+
 bool CheckpointParser::ParseHeader(std::string* fingerprint) {
   section_ = "header";
   index_ = -1;
@@ -356,14 +367,9 @@ bool CheckpointParser::ParseScalars(MonodromyState* state) {
 }
 
 bool CheckpointParser::ParseBaseParameters(MonodromyState* state) {
-  section_ = "base_parameters";
-  index_ = -1;
   std::int64_t count = 0;
   // Each parameter line "re im\n" needs at least 4 bytes.
-  if (!NextLine("'base_parameters <count>'") || !ExpectKeyword("base_parameters") ||
-      !ReadCount("base parameters", 4, &count) || !ExpectEndOfLine()) {
-    return false;
-  }
+  if (!ReadSectionCount("base_parameters", "base parameters", 4, &count)) return false;
   state->base_parameters.resize(static_cast<Eigen::Index>(count));
   for (index_ = 0; index_ < count; ++index_) {
     double re = 0, im = 0;
@@ -399,14 +405,9 @@ bool CheckpointParser::ParseRepresentatives(MonodromyState* state) {
 }
 
 bool CheckpointParser::ParseLoops(MonodromyState* state) {
-  section_ = "loops";
-  index_ = -1;
   std::int64_t count = 0;
   // "1 0 0 0 0 0 0 0 0\n" is the shortest loop line.
-  if (!NextLine("'loops <count>'") || !ExpectKeyword("loops") || !ReadCount("loops", 18, &count) ||
-      !ExpectEndOfLine()) {
-    return false;
-  }
+  if (!ReadSectionCount("loops", "loops", 18, &count)) return false;
   state->loops.resize(static_cast<std::size_t>(count));
   for (index_ = 0; index_ < count; ++index_) {
     LoopRecord& loop = state->loops[static_cast<std::size_t>(index_)];
@@ -429,14 +430,9 @@ bool CheckpointParser::ParseLoops(MonodromyState* state) {
 }
 
 bool CheckpointParser::ParsePending(MonodromyState* state) {
-  section_ = "pending";
-  index_ = -1;
   std::int64_t count = 0;
   // "0 success 0 0 0\n" is the shortest pending line.
-  if (!NextLine("'pending <count>'") || !ExpectKeyword("pending") ||
-      !ReadCount("pending paths", 16, &count) || !ExpectEndOfLine()) {
-    return false;
-  }
+  if (!ReadSectionCount("pending", "pending paths", 16, &count)) return false;
   state->pending.resize(static_cast<std::size_t>(count));
   for (index_ = 0; index_ < count; ++index_) {
     PendingPath& path = state->pending[static_cast<std::size_t>(index_)];
@@ -486,14 +482,9 @@ bool CheckpointParser::ParsePending(MonodromyState* state) {
 
 bool CheckpointParser::ParseHandover(MonodromyState* state) {
   if (version_ < 2) return true;
-  section_ = "handover";
-  index_ = -1;
   std::int64_t count = 0;
   // "0\n" is the shortest handover line.
-  if (!NextLine("'handover <count>'") || !ExpectKeyword("handover") ||
-      !ReadCount("handover points", 2, &count) || !ExpectEndOfLine()) {
-    return false;
-  }
+  if (!ReadSectionCount("handover", "handover points", 2, &count)) return false;
   state->handover.resize(static_cast<std::size_t>(count));
   for (index_ = 0; index_ < count; ++index_) {
     std::int64_t dim = 0;
