@@ -138,6 +138,9 @@ TEST(WarmStart, SecondTaskOfTheSameShapeIsWarmStartedAndGivesTheColdLinkages) {
   EXPECT_EQ(summary["warm_start"]["failed"], 0);
   EXPECT_EQ(summary["solutions"], 36);
   EXPECT_EQ(summary["loops"], 0);
+  // The homotopy's paths are one segment each.
+  EXPECT_EQ(summary["segments_tracked"], summary["paths_tracked"]);
+  EXPECT_GE(summary["paths_tracked"].get<int>(), 36);
   EXPECT_EQ(summary["trace_test"]["performed"], false);
   EXPECT_EQ(summary["trace_test"]["passed"], true);
   EXPECT_EQ(summary["trace_test"]["inherited_from"], files[0].string());

@@ -150,6 +150,7 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   result.summary.termination = MonodromyTermination::kNotRun;
   result.summary.message = "warm start from the solution cache (one parameter homotopy)";
   result.summary.paths_tracked = h.paths + h.retracked + h.detours;
+  result.summary.segments_tracked = result.summary.paths_tracked;  // one segment each
   result.summary.path_failures = 0;
   result.summary.threads = h.threads;
   result.summary.wall_seconds = h.wall_seconds;
