@@ -300,7 +300,7 @@ class MonodromySolver {
 // that started with at least half of the classes known at the end, the classes they found
 // divided by the m·(S − f)/N the model expects (m = N − K missing before the loop, N = known at
 // the end), at most 1; 1 when no loop qualifies. Alt's problem gives about 0.97-1 (late loops
-// find what the model predicts); the five-point four-bar's W′ about 0.6, because a few of its
+// find what the model predicts); the five-point four-bar's W′ 0.93-0.99, because a few of its
 // points are reached by few loops.
 double ObservedCatchRate(const std::vector<LoopRecord>& loops);
 
