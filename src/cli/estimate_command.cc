@@ -2,7 +2,6 @@
 #include "src/cli/commands.h"
 #include "src/cli/run_support.h"
 #include "src/estimate/capture_recapture.h"
-#include "src/io/csv.h"
 #include "src/io/run_files.h"
 
 #include <cstdio>
@@ -32,7 +31,7 @@ int RunEstimate(const EstimateArgs& args) {
     return kExitBadInput;
   }
   const std::vector<LoopEstimates> estimates = EstimateLoops(*counts, options);
-  std::string table = FormatEstimatesCsv(loop_numbers, *counts, estimates);
+  std::vector<double> bounds;
   if (args.population > 0) {
     for (const LoopCounts& loop : *counts) {
       if (loop.started > args.population || loop.ended > args.population) {
@@ -44,26 +43,9 @@ int RunEstimate(const EstimateArgs& args) {
         return kExitBadInput;
       }
     }
-    // One more column: the bound from loops 1..k, row k (the table has a header and one row
-    // per loop, in order).
-    std::string with_bound;
-    std::size_t row = 0;
-    for (std::size_t pos = 0; pos < table.size();) {
-      const std::size_t end = table.find('\n', pos);
-      with_bound.append(table, pos, end - pos);
-      if (row == 0) {
-        with_bound += ",cramer_rao_sd";
-      } else {
-        with_bound += ',';
-        with_bound +=
-            FormatNumber(CramerRaoStandardDeviation({counts->data(), row}, args.population));
-      }
-      with_bound += '\n';
-      ++row;
-      pos = end + 1;
-    }
-    table = std::move(with_bound);
+    bounds = CramerRaoStandardDeviations(*counts, args.population);
   }
+  const std::string table = FormatEstimatesCsv(loop_numbers, *counts, estimates, bounds);
   std::fwrite(table.data(), 1, table.size(), stdout);
   return kExitOk;
 }

@@ -118,7 +118,8 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
   return estimates;
 }
 
-double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_t population) {
+std::vector<double> CramerRaoStandardDeviations(std::span<const LoopCounts> loops,
+                                                std::int64_t population) {
   const std::int64_t n = population;
   // harmonic[j] = 1 + 1/2 + ... + 1/j: differences of digamma at integers.
   std::vector<double> harmonic(static_cast<std::size_t>(std::max<std::int64_t>(n, 0)) + 1, 0.0);
@@ -130,14 +131,16 @@ double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_
   auto log_choose = [](double a, double b) {
     return std::lgamma(a + 1) - std::lgamma(b + 1) - std::lgamma(a - b + 1);
   };
+  std::vector<double> bounds;
+  bounds.reserve(loops.size());
   double information = 0;
   for (const LoopCounts& loop : loops) {
-    CheckCounts(loop, "CramerRaoStandardDeviation");
+    CheckCounts(loop, "CramerRaoStandardDeviations");
     const std::int64_t marked = loop.started;
     const std::int64_t drawn = loop.ended;
     if (marked > n || drawn > n) {
       std::fprintf(stderr,
-                   "synth::CramerRaoStandardDeviation: a loop with S=%lld E=%lld cannot come "
+                   "synth::CramerRaoStandardDeviations: a loop with S=%lld E=%lld cannot come "
                    "from %lld classes\n",
                    static_cast<long long>(marked), static_cast<long long>(drawn),
                    static_cast<long long>(n));
@@ -156,8 +159,15 @@ double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_
       const double score = (h(n - marked) - h(n - marked - drawn + r)) - fixed;
       information += std::exp(log_p) * score * score;
     }
+    bounds.push_back(information > 0 ? 1.0 / std::sqrt(information)
+                                     : std::numeric_limits<double>::infinity());
   }
-  return information > 0 ? 1.0 / std::sqrt(information) : std::numeric_limits<double>::infinity();
+  return bounds;
+}
+
+double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_t population) {
+  if (loops.empty()) return std::numeric_limits<double>::infinity();
+  return CramerRaoStandardDeviations(loops, population).back();
 }
 
 }  // namespace synth

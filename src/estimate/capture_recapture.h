@@ -89,6 +89,11 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
 // #S of which were marked), evaluated at N = `population` (≥ the largest #S and #E). It says
 // how close to N an estimate at a given loop can be expected to come, whatever the estimator:
 // Alt's problem at its first half-known loop allows no better than about 5% (docs/estimates.md).
+// Element k is the bound from loops 0..k (the loops' information adds up; +infinity while it
+// is 0).
+std::vector<double> CramerRaoStandardDeviations(std::span<const LoopCounts> loops,
+                                                std::int64_t population);
+// The bound from all the loops (+infinity for none).
 double CramerRaoStandardDeviation(std::span<const LoopCounts> loops, std::int64_t population);
 
 }  // namespace synth

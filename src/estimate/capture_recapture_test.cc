@@ -230,9 +230,13 @@ TEST(CramerRao, FallsWithEveryLoopAndAllowsAboutFivePercentAtHalfOfAlt) {
   for (const std::int64_t s : {1, 2, 4, 8, 16, 32, 63, 123, 238, 439}) {
     loops.push_back({.started = s, .ended = s, .recaptured = 0});
   }
+  // One pass gives the bound after every loop, the same as the prefixes one by one.
+  const std::vector<double> bounds = CramerRaoStandardDeviations(loops, 1442);
+  ASSERT_EQ(bounds.size(), loops.size());
   double previous = std::numeric_limits<double>::infinity();
   for (std::size_t k = 1; k <= loops.size(); ++k) {
     const double bound = CramerRaoStandardDeviation({loops.data(), k}, 1442);
+    EXPECT_DOUBLE_EQ(bounds[k - 1], bound) << "after loop " << k;
     EXPECT_LT(bound, previous) << "after loop " << k;
     previous = bound;
   }

@@ -17,9 +17,9 @@ void AppendEstimate(const Estimate& e, std::vector<std::string>& row) {
   row.push_back(FormatNumber(e.high));
 }
 
-const char* const kEstimateColumns[] = {"lp",           "lp_low",       "lp_high",
-                                        "chapman",      "chapman_low",  "chapman_high",
-                                        "schnabel",     "schnabel_low", "schnabel_high"};
+const char* const kEstimateColumns[] = {"lp",       "lp_low",       "lp_high",
+                                        "chapman",  "chapman_low",  "chapman_high",
+                                        "schnabel", "schnabel_low", "schnabel_high"};
 
 Error CsvError(const std::string& path, int line, const std::string& key, std::string message) {
   return Error{path, line, 0, key, std::move(message)};
@@ -72,7 +72,9 @@ Expected<std::vector<VectorXc>> ReadPointsCsv(const std::string& path,
     for (const char* part : {"_re", "_im"}) {
       const int column = table->Column(v + part);
       if (column < 0) {
-        errors.push_back(CsvError(path, 1, v + part, "missing column (expected <variable>_re and <variable>_im for every variable)"));
+        errors.push_back(CsvError(
+            path, 1, v + part,
+            "missing column (expected <variable>_re and <variable>_im for every variable)"));
       }
       columns.push_back(column);
     }
@@ -121,8 +123,7 @@ std::string FormatParametersCsv(std::span<const std::string> names, const Vector
   return FormatCsv(table);
 }
 
-Expected<VectorXc> ReadParametersCsv(const std::string& path,
-                                     std::span<const std::string> names) {
+Expected<VectorXc> ReadParametersCsv(const std::string& path, std::span<const std::string> names) {
   Expected<CsvTable> table = ReadCsvFile(path);
   if (!table) return Fail(table.error());
   const int name_col = table->Column("name");
@@ -165,8 +166,8 @@ Expected<VectorXc> ReadParametersCsv(const std::string& path,
 std::string FormatLoopsCsv(std::span<const LoopRecord> loops,
                            std::span<const LoopEstimates> estimates) {
   CsvTable table;
-  table.header = {"loop", "started", "ended", "recaptured", "new", "failed", "known_after",
-                  "seconds"};
+  table.header = {"loop", "started", "ended",       "recaptured",
+                  "new",  "failed",  "known_after", "seconds"};
   for (const char* column : kEstimateColumns) table.header.emplace_back(column);
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const LoopRecord& l = loops[k];
@@ -184,18 +185,20 @@ std::string FormatLoopsCsv(std::span<const LoopRecord> loops,
 
 std::string FormatEstimatesCsv(std::span<const std::int64_t> loop_numbers,
                                std::span<const LoopCounts> counts,
-                               std::span<const LoopEstimates> estimates) {
+                               std::span<const LoopEstimates> estimates,
+                               std::span<const double> cramer_rao_sd) {
   CsvTable table;
   table.header = {"loop", "started", "ended", "recaptured"};
   for (const char* column : kEstimateColumns) table.header.emplace_back(column);
+  if (!cramer_rao_sd.empty()) table.header.emplace_back("cramer_rao_sd");
   for (std::size_t k = 0; k < counts.size(); ++k) {
-    std::vector<std::string> row = {std::to_string(loop_numbers[k]),
-                                    std::to_string(counts[k].started),
-                                    std::to_string(counts[k].ended),
-                                    std::to_string(counts[k].recaptured)};
+    std::vector<std::string> row = {
+        std::to_string(loop_numbers[k]), std::to_string(counts[k].started),
+        std::to_string(counts[k].ended), std::to_string(counts[k].recaptured)};
     AppendEstimate(estimates[k].lincoln_petersen, row);
     AppendEstimate(estimates[k].chapman, row);
     AppendEstimate(estimates[k].schnabel, row);
+    if (!cramer_rao_sd.empty()) row.push_back(FormatNumber(cramer_rao_sd[k]));
     table.rows.push_back(std::move(row));
   }
   return FormatCsv(table);
@@ -230,8 +233,8 @@ Expected<std::vector<LoopCounts>> ReadLoopCounts(const std::string& path,
     }
     if (!ok) continue;
     if (values[3] > std::min(values[1], values[2])) {
-      errors.push_back(CsvError(path, line, "recaptured",
-                                "recaptured cannot exceed started or ended"));
+      errors.push_back(
+          CsvError(path, line, "recaptured", "recaptured cannot exceed started or ended"));
       continue;
     }
     if (loop_numbers) loop_numbers->push_back(values[0]);

@@ -39,10 +39,12 @@ std::string FormatLoopsCsv(std::span<const LoopRecord> loops,
                            std::span<const LoopEstimates> estimates);
 
 // The estimate table of `synth estimate`: loop, started, ended, recaptured and the estimate
-// columns of FormatLoopsCsv.
+// columns of FormatLoopsCsv, then cramer_rao_sd when `cramer_rao_sd` is not empty (one value
+// per loop, CramerRaoStandardDeviations).
 std::string FormatEstimatesCsv(std::span<const std::int64_t> loop_numbers,
                                std::span<const LoopCounts> counts,
-                               std::span<const LoopEstimates> estimates);
+                               std::span<const LoopEstimates> estimates,
+                               std::span<const double> cramer_rao_sd = {});
 
 // Reads loop, started, ended, recaptured from a loop log (other columns ignored).
 Expected<std::vector<LoopCounts>> ReadLoopCounts(const std::string& path,
