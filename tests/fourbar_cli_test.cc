@@ -105,6 +105,10 @@ double TransmissionMargin(const CsvTable& table, std::size_t row) {
                   180.0 - ColumnValue(table, row, "transmission_max_deg"));
 }
 
+bool Compact(const CsvTable& table, std::size_t row) {
+  return ColumnValue(table, row, "size_ratio") <= 5.0;
+}
+
 bool DefectFree(const CsvTable& table, std::size_t row) {
   return Field(table, row, "circuit_defect") == "false" &&
          Field(table, row, "branch_defect") == "false" &&
@@ -127,8 +131,10 @@ CsvTable ExpectConsistentOutputs(const fs::path& out, const std::vector<Eigen::V
   if (!linkages) return {};
   EXPECT_EQ(JoinedHeader(*linkages),
             "candidate,cognate_class,A_x,A_y,B_x,B_y,C_x,C_y,D_x,D_y,len_AC,len_BD,len_CD,"
-            "len_CP,len_DP,len_AB,grashof,circuit_defect,branch_defect,order_defect,"
-            "transmission_min_deg,transmission_max_deg,task_error,refine_status,refine_residual");
+            "len_CP,len_DP,len_AB,longest_link,link_ratio,size_ratio,input_link,grashof,"
+            "circuit_defect,branch_defect,order_defect,transmission_min_deg,"
+            "transmission_max_deg,grashof_other_input,defects_other_input,task_error,"
+            "refine_status,refine_residual");
   const CsvTable& table = *linkages;
   int defect_free = 0;
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
@@ -149,10 +155,18 @@ CsvTable ExpectConsistentOutputs(const fs::path& out, const std::vector<Eigen::V
     EXPECT_NE(Field(table, r, "grashof"), "invalid");
     defect_free += DefectFree(table, r) ? 1 : 0;
     if (r == 0) continue;
-    // Ranking: defect-free rows first, then the larger transmission margin.
+    // Ranking: defect-free rows first, then compact ones (longest link at most 5 task
+    // spans), then the larger transmission margin (equal after rounding to 1e-3°: the
+    // shorter longest link).
     EXPECT_GE(DefectFree(table, r - 1), DefectFree(table, r));
-    if (DefectFree(table, r - 1) == DefectFree(table, r)) {
-      EXPECT_GE(TransmissionMargin(table, r - 1), TransmissionMargin(table, r));
+    if (DefectFree(table, r - 1) != DefectFree(table, r)) continue;
+    EXPECT_GE(Compact(table, r - 1), Compact(table, r));
+    if (Compact(table, r - 1) != Compact(table, r)) continue;
+    EXPECT_GE(TransmissionMargin(table, r - 1), TransmissionMargin(table, r) - 1e-3);
+    if (std::round(TransmissionMargin(table, r - 1) * 1e3) ==
+        std::round(TransmissionMargin(table, r) * 1e3)) {
+      EXPECT_LE(ColumnValue(table, r - 1, "longest_link"),
+                ColumnValue(table, r, "longest_link") * (1 + 1e-9));
     }
   }
   const nlohmann::json summary = ReadSummary(out);
@@ -201,9 +215,9 @@ TEST(FourBarCommand, EveryPencilCertifiesTheFivePointSetAndTheBudgetIsKept) {
   const fs::path dir = TempDir("five_pencils");
   const std::string task = TaskPath("fourbar-five-points.yaml");
   // Every parameter moving: the curve meets a random hyperplane in 952 points.
-  const CommandResult all = RunSynth("fourbar " + task +
-                                     " --quiet --seed 1 --no-cache --trace-direction all --out " +
-                                     (dir / "all").string());
+  const CommandResult all =
+      RunSynth("fourbar " + task + " --quiet --seed 1 --no-cache --trace-direction all --out " +
+               (dir / "all").string());
   ASSERT_EQ(all.exit_code, 0) << all.output;
   const nlohmann::json summary = ReadSummary(dir / "all");
   EXPECT_EQ(summary["trace_test"]["direction"], "all");
@@ -212,9 +226,9 @@ TEST(FourBarCommand, EveryPencilCertifiesTheFivePointSetAndTheBudgetIsKept) {
 
   // A budget far below what the probes predict: the test is not started, exit 3, and the
   // message says how much time it would need.
-  const CommandResult tight = RunSynth("fourbar " + task +
-                                       " --quiet --seed 1 --no-cache --certify-budget 0.01 --out " +
-                                       (dir / "tight").string());
+  const CommandResult tight =
+      RunSynth("fourbar " + task + " --quiet --seed 1 --no-cache --certify-budget 0.01 --out " +
+               (dir / "tight").string());
   EXPECT_EQ(tight.exit_code, 3) << tight.output;
   const nlohmann::json cut = ReadSummary(dir / "tight");
   EXPECT_EQ(cut["trace_test"]["status"], "budget");
@@ -224,8 +238,8 @@ TEST(FourBarCommand, EveryPencilCertifiesTheFivePointSetAndTheBudgetIsKept) {
       << cut["trace_test"]["message"];
 
   // A budget that is not a number of seconds is bad input, not "no limit".
-  const CommandResult nan = RunSynth("fourbar " + task + " --quiet --certify-budget nan --out " +
-                                     (dir / "nan").string());
+  const CommandResult nan =
+      RunSynth("fourbar " + task + " --quiet --certify-budget nan --out " + (dir / "nan").string());
   EXPECT_EQ(nan.exit_code, 2) << nan.output;
   EXPECT_NE(nan.output.find("--certify-budget"), std::string::npos) << nan.output;
 }

@@ -527,8 +527,14 @@ TransmissionAngleRange FindTransmissionAngleRange(const MadeUpFourBar& linkage,
   };
   std::vector<Sample> samples;
   if (!arc.interval.full_turn) {
-    samples.push_back({arc.interval.begin, angle_of_diagonal(arc.begin_diagonal)});
-    samples.push_back({arc.interval.end, angle_of_diagonal(arc.end_diagonal)});
+    // The crank stops where the triangle B, C, D is flat, so μ is exactly 0 or π there. The
+    // law of cosines would give it only to the square root of the rounding error (acos near
+    // ±1), which made the same linkage's μ_min differ by 1e-6° between runs.
+    auto flat_angle = [&angle_of_diagonal](double d) {
+      return angle_of_diagonal(d) < kPi / 2 ? 0.0 : kPi;
+    };
+    samples.push_back({arc.interval.begin, flat_angle(arc.begin_diagonal)});
+    samples.push_back({arc.interval.end, flat_angle(arc.end_diagonal)});
   }
   // The crank along the ground: φ = 0 (|BC| = |g − a|) and φ = π (|BC| = g + a).
   for (const auto& [phi, d] : {std::pair{0.0, std::abs(m.g - m.a)}, std::pair{kPi, m.g + m.a}}) {

@@ -3,9 +3,11 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace synth::cli {
 
@@ -15,15 +17,15 @@ Command RegisterTrack(CLI::App& app);
 Command RegisterSolve(CLI::App& app);
 Command RegisterResume(CLI::App& app);
 Command RegisterEstimate(CLI::App& app);
-Command RegisterFourBar(CLI::App& app);
-Command RegisterWatt1(CLI::App& app);
+// `synth <mechanism>` for every mechanism of the registry (src/mechanisms/mechanism.h).
+std::vector<Command> RegisterMechanisms(CLI::App& app);
 
 struct MonodromyFlags;
-struct CertifyFlags;
-// Continues a `synth fourbar` run from its directory.
-int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags, const CertifyFlags& certify);
-// Continues a `synth watt1` run from its directory.
-int ResumeWatt1(const std::string& dir, const MonodromyFlags& flags, const CertifyFlags& certify);
+// Whether `command` (run.json's) is a mechanism's.
+bool IsMechanismRun(const std::string& command);
+// Continues the run of mechanism `command` in `dir` (run.json's "certify" in certify_json).
+int ResumeMechanismRun(const std::string& dir, const std::string& command,
+                       const MonodromyFlags& flags, const nlohmann::json& certify_json);
 Command RegisterCertify(CLI::App& app);
 Command RegisterDraw(CLI::App& app);
 

@@ -11,15 +11,19 @@
 #endif
 
 int main(int argc, char** argv) {
-  CLI::App app{"synth: planar linkage synthesis by monodromy, with live estimates of the "
-               "solution count"};
+  CLI::App app{
+      "synth: planar linkage synthesis by monodromy, with live estimates of the "
+      "solution count"};
   app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
   app.require_subcommand(1);
   std::vector<synth::cli::Command> commands = {
       synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
-      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app),
-      synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app), synth::cli::RegisterCertify(app),
-      synth::cli::RegisterDraw(app)};
+      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app)};
+  for (synth::cli::Command& command : synth::cli::RegisterMechanisms(app)) {
+    commands.push_back(std::move(command));
+  }
+  commands.push_back(synth::cli::RegisterCertify(app));
+  commands.push_back(synth::cli::RegisterDraw(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -199,19 +199,14 @@ int RunResume(const ResumeArgs& args) {
     std::fprintf(stderr, "%s: not a synth run description\n", run_path.c_str());
     return kExitBadInput;
   }
-  if (run["command"] == "fourbar" || run["command"] == "watt1") {
+  if (run["command"].is_string() && IsMechanismRun(run["command"].get<std::string>())) {
     MonodromyFlags flags = MonodromyFlags::FromJson(run["flags"]);
     if (args.threads >= 0) flags.threads = args.threads;
     flags.quiet = args.quiet;
     flags.time_limit = args.time_limit;
     flags.mpi = args.mpi;
-    if (run["command"] == "watt1") {
-      return ResumeWatt1(
-          dir, flags,
-          CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), false));
-    }
-    return ResumeFourBar(
-        dir, flags, CertifyFlags::FromJson(run.value("certify", nlohmann::json::object()), true));
+    return ResumeMechanismRun(dir, run["command"].get<std::string>(), flags,
+                              run.value("certify", nlohmann::json::object()));
   }
   if (run["command"] != "solve") {
     std::fprintf(stderr, "%s: resume of '%s' runs is not supported by this build\n",

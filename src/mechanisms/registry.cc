@@ -1,0 +1,27 @@
+// The mechanism registry: one line per mechanism. Each is defined in its own file of this
+// folder.
+#include "src/mechanisms/mechanism.h"
+
+#include <array>
+
+namespace synth {
+
+const Mechanism& FourBarMechanism();
+const Mechanism& Watt1Mechanism();
+
+std::span<const Mechanism* const> Mechanisms() {
+  static const auto kMechanisms = std::to_array<const Mechanism*>({
+      &FourBarMechanism(),
+      &Watt1Mechanism(),
+  });
+  return kMechanisms;
+}
+
+const Mechanism* FindMechanism(std::string_view name) {
+  for (const Mechanism* mechanism : Mechanisms()) {
+    if (mechanism->name() == name) return mechanism;
+  }
+  return nullptr;
+}
+
+}  // namespace synth
