@@ -23,10 +23,11 @@ std::vector<Command> RegisterMechanisms(CLI::App& app);
 struct MonodromyFlags;
 // Whether `command` (run.json's) is a mechanism's.
 bool IsMechanismRun(const std::string& command);
-// Continues the run of mechanism `command` in `dir` (run.json's "certify" in certify_json).
-int ResumeMechanismRun(const std::string& dir, const std::string& command,
-                       const MonodromyFlags& flags, const nlohmann::json& certify_json);
+// Continues the mechanism run in `dir` described by its run.json `run`.
+int ResumeMechanismRun(const std::string& dir, const nlohmann::json& run,
+                       const MonodromyFlags& flags);
 Command RegisterCertify(CLI::App& app);
 Command RegisterDraw(CLI::App& app);
+Command RegisterRank(CLI::App& app);
 
 }  // namespace synth::cli

@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   }
   commands.push_back(synth::cli::RegisterCertify(app));
   commands.push_back(synth::cli::RegisterDraw(app));
+  commands.push_back(synth::cli::RegisterRank(app));
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

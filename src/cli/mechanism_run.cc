@@ -294,6 +294,15 @@ void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args) {
   app.add_option("--svg", args.svg, "After the run, draw the first N candidates (synth draw)")
       ->type_name("N")
       ->check(CLI::PositiveNumber);
+  app.add_option("--filter", args.filters,
+                 "Keep only candidates with COLUMN OP VALUE, OP one of < <= > >= = != (e.g. "
+                 "longest_link<100); repeatable; as `synth rank`")
+      ->type_name("EXPR")
+      ->check(RowFilterCheck());
+  app.add_option("--sort", args.sort,
+                 "Order candidates by COLUMN (ascending) or -COLUMN (descending) instead of the "
+                 "ranking; repeatable, the first is primary")
+      ->type_name("COLUMN");
 }
 
 int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
@@ -351,7 +360,8 @@ int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
                               {"flags", args.flags.ToJson()},
                               {"certify", args.certify.ToJson()},
                               {"cache", args.cache.ToJson()},
-                              {"svg", args.svg}};
+                              {"svg", args.svg},
+                              {"selection", {{"filters", args.filters}, {"sort", args.sort}}}};
   stored.start_solutions = {*start};
   if (!WriteOutput(dir, "tasks.yaml", args.task_text) ||
       !WriteOutput(dir, "run.json", run.dump(2) + "\n") ||

@@ -56,9 +56,12 @@ struct MechanismCommandArgs {
   CertifyFlags certify;
   CacheFlags cache;
   int svg = 0;  // draw the first N candidates after the run (0 = none)
+  // --filter and --sort (src/io/candidate_filter.h), applied to the candidate tables.
+  std::vector<std::string> filters;
+  std::vector<std::string> sort;
 };
 
-// Adds --cache, --no-cache and --svg to a mechanism subcommand.
+// Adds --cache, --no-cache, --svg, --filter and --sort to a mechanism subcommand.
 void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args);
 
 // A new run: prepares the directory, reaches a regular solution at the task by tracking up to

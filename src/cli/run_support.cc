@@ -1,4 +1,5 @@
 #include "src/cli/run_support.h"
+#include "src/io/candidate_filter.h"
 
 #include "src/core/input_limits.h"
 #include "src/io/file_util.h"
@@ -100,6 +101,15 @@ CLI::Validator NonEmptyPathCheck() {
         return text.empty() ? "an empty path" : std::string();
       },
       "PATH", "PATH");
+}
+
+CLI::Validator RowFilterCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const Expected<RowFilter> filter = ParseRowFilter(text);
+        return filter ? std::string() : filter.error().front().message;
+      },
+      "EXPR", "EXPR");
 }
 
 void PrintErrors(const ErrorList& errors) {

@@ -41,6 +41,8 @@ CLI::Validator SecondsCheck();
 CLI::Validator CountCheck(std::int64_t max);
 // A non-empty path.
 CLI::Validator NonEmptyPathCheck();
+// A --filter expression (src/io/candidate_filter.h).
+CLI::Validator RowFilterCheck();
 
 // Prints every error as "file:line:col: key: message" on stderr.
 void PrintErrors(const ErrorList& errors);

@@ -205,8 +205,7 @@ int RunResume(const ResumeArgs& args) {
     flags.quiet = args.quiet;
     flags.time_limit = args.time_limit;
     flags.mpi = args.mpi;
-    return ResumeMechanismRun(dir, run["command"].get<std::string>(), flags,
-                              run.value("certify", nlohmann::json::object()));
+    return ResumeMechanismRun(dir, run, flags);
   }
   if (run["command"] != "solve") {
     std::fprintf(stderr, "%s: resume of '%s' runs is not supported by this build\n",

@@ -310,7 +310,8 @@ class FourBarPipeline {
       const Complex theta = first.coupler_rotations[j];
       rotations[j] = Complex(std::round(theta.real() * 1e8), std::round(theta.imag() * 1e8)) / 1e8;
     }
-    const FourBarRefineResult refined = RefineFourBar(start, exact_.points, fixed_, kPolishOptions, rotations);
+    const FourBarRefineResult refined =
+        RefineFourBar(start, exact_.points, fixed_, kPolishOptions, rotations);
     const std::string_view reason = DiscardReason(
         refined.linkage, refined.summary.max_residual <= kMaxResidual * extent_.radius,
         "not_refined", extent_);
@@ -384,38 +385,43 @@ std::string Flag(bool value) { return value ? "true" : "false"; }
 
 // The columns of linkages.csv (docs/outputs.md). grashof, the defects and the transmission
 // angle are those with input_link driving; *_other_input with the other ground link driving.
-const std::vector<std::string>& LinkageColumns() {
-  static const std::vector<std::string> columns = {"candidate",
-                                                   "cognate_class",
-                                                   "A_x",
-                                                   "A_y",
-                                                   "B_x",
-                                                   "B_y",
-                                                   "C_x",
-                                                   "C_y",
-                                                   "D_x",
-                                                   "D_y",
-                                                   "len_AC",
-                                                   "len_BD",
-                                                   "len_CD",
-                                                   "len_CP",
-                                                   "len_DP",
-                                                   "len_AB",
-                                                   "longest_link",
-                                                   "link_ratio",
-                                                   "size_ratio",
-                                                   "input_link",
-                                                   "grashof",
-                                                   "circuit_defect",
-                                                   "branch_defect",
-                                                   "order_defect",
-                                                   "transmission_min_deg",
-                                                   "transmission_max_deg",
-                                                   "grashof_other_input",
-                                                   "defects_other_input",
-                                                   "task_error",
-                                                   "refine_status",
-                                                   "refine_residual"};
+std::vector<std::string> LinkageHeader(bool fitting) {
+  std::vector<std::string> columns = {"candidate",
+                                      "cognate_class",
+                                      "A_x",
+                                      "A_y",
+                                      "B_x",
+                                      "B_y",
+                                      "C_x",
+                                      "C_y",
+                                      "D_x",
+                                      "D_y",
+                                      "len_AC",
+                                      "len_BD",
+                                      "len_CD",
+                                      "len_CP",
+                                      "len_DP",
+                                      "len_AB",
+                                      "longest_link",
+                                      "link_ratio",
+                                      "size_ratio",
+                                      "input_link",
+                                      "grashof",
+                                      "circuit_defect",
+                                      "branch_defect",
+                                      "order_defect",
+                                      "transmission_min_deg",
+                                      "transmission_max_deg",
+                                      "grashof_other_input",
+                                      "defects_other_input",
+                                      "task_error",
+                                      "refine_status",
+                                      "refine_residual"};
+  if (fitting) {
+    for (const char* column : {"P_x", "P_y", "fit_rms_error", "fit_max_error"}) {
+      columns.push_back(column);
+    }
+  }
   return columns;
 }
 
@@ -459,12 +465,7 @@ std::vector<OutputTable> FourBarTables(const std::vector<FourBarCandidate>& kept
                                        const std::vector<int>& classes, bool fitting,
                                        double task_span) {
   CsvTable linkages, configurations, fit_errors;
-  linkages.header = LinkageColumns();
-  if (fitting) {
-    for (const char* column : {"P_x", "P_y", "fit_rms_error", "fit_max_error"}) {
-      linkages.header.push_back(column);
-    }
-  }
+  linkages.header = LinkageHeader(fitting);
   fit_errors.header = {"candidate", "task", "error"};
   configurations.header = {"candidate", "task", "A_x", "A_y", "B_x", "B_y",
                            "C_x",       "C_y",  "D_x", "D_y", "P_x", "P_y"};
@@ -554,6 +555,10 @@ class FourBarMechanismImpl final : public Mechanism {
             .make_start_pair = [variant](RandomStream& rng) {
               return MakeFourBarStartPair(variant, rng);
             }};
+  }
+
+  std::vector<std::string> LinkageColumns(const MechanismTask& generic) const override {
+    return LinkageHeader(TaskOf(generic).fit == FourBarFit::kLeastSquares);
   }
 
   CandidateResult FindCandidates(const MechanismTask& generic, const SolutionSet& set,

@@ -83,6 +83,9 @@ class Mechanism {
   // The family monodromy solves for `task`, with the task's parameters as target.
   virtual MechanismFamily Family(const MechanismTask& task) const = 0;
 
+  // The header of linkages.csv for `task` (for checking --filter and --sort before a solve).
+  virtual std::vector<std::string> LinkageColumns(const MechanismTask& task) const = 0;
+
   // Decodes, refines, analyses, filters and ranks the real solutions of `set` (solutions of
   // Family(task).system at `parameters`) into the run directory's tables.
   virtual CandidateResult FindCandidates(const MechanismTask& task, const SolutionSet& set,

@@ -131,25 +131,30 @@ std::optional<Watt1Candidate> ConsiderWatt1(const Watt1Task& task, int c, const 
 
 std::string Flag(bool value) { return value ? "true" : "false"; }
 
-CsvTable LinkagesTable(const std::vector<Watt1Candidate>& kept, const std::vector<int>& classes,
-                       bool report_cognate_b, double task_span) {
-  CsvTable table;
-  table.header = {"candidate", "cognate_class"};
+std::vector<std::string> LinkageHeader(bool report_cognate_b) {
+  std::vector<std::string> header = {"candidate", "cognate_class"};
   for (const char* joint : kJointLetters) {
-    table.header.push_back(std::string(joint) + "_x");
-    table.header.push_back(std::string(joint) + "_y");
+    header.push_back(std::string(joint) + "_x");
+    header.push_back(std::string(joint) + "_y");
   }
-  for (const char* name : kWatt1LengthNames) table.header.emplace_back(name);
+  for (const char* name : kWatt1LengthNames) header.emplace_back(name);
   for (const char* name :
        {"longest_link", "size_ratio", "grashof_ACDB", "circuit_defect", "branch_defect",
         "order_defect", "transmission_min_deg", "transmission_max_deg", "task_error",
         "refine_status", "refine_residual"}) {
-    table.header.emplace_back(name);
+    header.emplace_back(name);
   }
   if (report_cognate_b) {
-    table.header.emplace_back("cognate_B_x");
-    table.header.emplace_back("cognate_B_y");
+    header.emplace_back("cognate_B_x");
+    header.emplace_back("cognate_B_y");
   }
+  return header;
+}
+
+CsvTable LinkagesTable(const std::vector<Watt1Candidate>& kept, const std::vector<int>& classes,
+                       bool report_cognate_b, double task_span) {
+  CsvTable table;
+  table.header = LinkageHeader(report_cognate_b);
   for (std::size_t k = 0; k < kept.size(); ++k) {
     const Watt1Candidate& c = kept[k];
     std::vector<std::string> row = {std::to_string(k), std::to_string(classes[k])};
@@ -228,6 +233,10 @@ class Watt1MechanismImpl final : public Mechanism {
             .make_start_pair = [variant](RandomStream& rng) {
               return MakeWatt1StartPair(variant, rng);
             }};
+  }
+
+  std::vector<std::string> LinkageColumns(const MechanismTask& generic) const override {
+    return LinkageHeader(VariantOf(TaskOf(generic)) == Watt1Variant::kSixPosesPivotsAB);
   }
 
   CandidateResult FindCandidates(const MechanismTask& generic, const SolutionSet& set,
