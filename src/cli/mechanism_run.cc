@@ -76,6 +76,40 @@ CacheUse CacheFor(const CacheFlags& flags, const MechanismSetup& setup) {
   return use;
 }
 
+// Why a cache entry cannot be the start of this problem, or empty when it can.
+std::string EntryMismatch(const SolutionCacheEntry& entry, const MechanismSetup& setup) {
+  const PolynomialSystem& system = setup.system;
+  if (entry.command != setup.command) {
+    return "the entry was written by '" + entry.command + "', not '" + setup.command + "'";
+  }
+  if (entry.identity != SystemIdentity(system, setup.symmetries)) {
+    return "the entry belongs to another system (identity " + entry.identity + ")";
+  }
+  if (entry.parameters.size() != system.num_parameters()) {
+    return "the entry has " + std::to_string(entry.parameters.size()) + " parameters, the system " +
+           std::to_string(system.num_parameters());
+  }
+  if (entry.representatives.empty()) return "the entry holds no solutions";
+  for (const VectorXc& x : entry.representatives) {
+    if (x.size() != system.num_variables()) {
+      return "the entry's solutions have " + std::to_string(x.size()) +
+             " coordinates, the system " + std::to_string(system.num_variables()) + " variables";
+    }
+  }
+  return {};
+}
+
+// The solver's summary after it was handed a warm-started set: a finished run with no loops.
+void ReportWarmStart(const ParameterHomotopySummary& h, MonodromySummary& summary) {
+  summary.termination = MonodromyTermination::kNotRun;
+  summary.message = "warm start from the solution cache (one parameter homotopy)";
+  summary.paths_tracked = h.paths + h.retracked + h.detours;
+  summary.segments_tracked = summary.paths_tracked;  // one segment each
+  summary.path_failures = 0;
+  summary.threads = h.threads;
+  summary.wall_seconds = h.wall_seconds;
+}
+
 // The warm start: the cached set tracked from its point p_c to the task. On success the solver
 // holds the set at the task (as if monodromy had found it, with no loops) and `result` says so;
 // otherwise use->warm_message says why and the caller runs monodromy.
@@ -95,32 +129,13 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
   };
   Expected<SolutionCacheEntry> entry = ReadSolutionCache(use->path);
   if (!entry) return fall_back(ToString(entry.error()));
-  const PolynomialSystem& system = setup.system;
-  if (entry->command != setup.command) {
-    return fall_back("the entry was written by '" + entry->command + "', not '" + setup.command +
-                     "'");
-  }
-  if (entry->identity != SystemIdentity(system, setup.symmetries)) {
-    return fall_back("the entry belongs to another system (identity " + entry->identity + ")");
-  }
-  if (entry->parameters.size() != system.num_parameters()) {
-    return fall_back("the entry has " + std::to_string(entry->parameters.size()) +
-                     " parameters, the system " + std::to_string(system.num_parameters()));
-  }
-  if (entry->representatives.empty()) return fall_back("the entry holds no solutions");
-  for (const VectorXc& x : entry->representatives) {
-    if (x.size() != system.num_variables()) {
-      return fall_back("the entry's solutions have " + std::to_string(x.size()) +
-                       " coordinates, the system " + std::to_string(system.num_variables()) +
-                       " variables");
-    }
-  }
+  if (const std::string why = EntryMismatch(*entry, setup); !why.empty()) return fall_back(why);
   std::fprintf(stderr, "warm start from %s: %lld solutions (%zu paths)\n", use->path.c_str(),
                static_cast<long long>(entry->points), entry->representatives.size());
   InstallInterruptHandler();
-  const ParameterHomotopyResult homotopy =
-      TrackParameterHomotopy(system, setup.symmetries, entry->representatives, entry->parameters,
-                             setup.target, HomotopyOptionsFor(flags), &InterruptFlag());
+  const ParameterHomotopyResult homotopy = TrackParameterHomotopy(
+      setup.system, setup.symmetries, entry->representatives, entry->parameters, setup.target,
+      HomotopyOptionsFor(flags), &InterruptFlag());
   const ParameterHomotopySummary& h = homotopy.summary;
   use->warm_paths = h.paths;
   use->warm_failed = h.failed + h.coincident;
@@ -147,13 +162,7 @@ bool WarmStart(const MechanismSetup& setup, const MonodromyFlags& flags, Monodro
     return fall_back("the solution set at the task holds " + std::to_string(result.summary.points) +
                      " points, the entry " + std::to_string(entry->points));
   }
-  result.summary.termination = MonodromyTermination::kNotRun;
-  result.summary.message = "warm start from the solution cache (one parameter homotopy)";
-  result.summary.paths_tracked = h.paths + h.retracked + h.detours;
-  result.summary.segments_tracked = result.summary.paths_tracked;  // one segment each
-  result.summary.path_failures = 0;
-  result.summary.threads = h.threads;
-  result.summary.wall_seconds = h.wall_seconds;
+  ReportWarmStart(h, result.summary);
   result.estimates.clear();
   use->warm_used = true;
   use->warm_points = result.summary.points;
@@ -305,6 +314,43 @@ void AddMechanismOutputFlags(CLI::App& app, MechanismCommandArgs& args) {
       ->type_name("COLUMN");
 }
 
+namespace {
+
+// A first solution at the user's task: random complex start pairs tracked to it, up to 20.
+std::optional<VectorXc> ReachTask(const MechanismSetup& setup, const MonodromyFlags& flags,
+                                  double max_condition) {
+  const Evaluator evaluator(setup.system);
+  Tracker tracker(evaluator);
+  RandomStream rng(flags.seed, 11);
+  for (int attempt = 0; attempt < 20 && !InterruptFlag().load(); ++attempt) {
+    const StartPair pair = setup.make_start_pair(rng);
+    const PathResult path = tracker.Track(pair.x, pair.p, setup.target);
+    if (path.status == PathStatus::kSuccess && path.condition < max_condition) return path.x;
+  }
+  return std::nullopt;
+}
+
+// tasks.yaml, run.json and system.yaml (with the start): what `synth resume` rereads.
+bool WriteRunDescription(const std::string& dir, const MechanismCommandArgs& args,
+                         const MechanismSetup& setup, const VectorXc& start) {
+  const nlohmann::json run = {{"command", setup.command},
+                              {"flags", args.flags.ToJson()},
+                              {"certify", args.certify.ToJson()},
+                              {"cache", args.cache.ToJson()},
+                              {"svg", args.svg},
+                              {"selection", {{"filters", args.filters}, {"sort", args.sort}}}};
+  SystemFile stored;
+  stored.system = setup.system;
+  stored.start_parameters = setup.target;
+  stored.symmetries = setup.symmetries;
+  stored.start_solutions = {start};
+  return WriteOutput(dir, "tasks.yaml", args.task_text) &&
+         WriteOutput(dir, "run.json", run.dump(2) + "\n") &&
+         WriteOutput(dir, "system.yaml", FormatSystemFile(stored));
+}
+
+}  // namespace
+
 int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
                  const MechanismFinish& finish) {
   const MonodromyOptions options = args.flags.ToOptions();
@@ -324,29 +370,11 @@ int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
   if (!CheckLinearSolver(solver)) return kExitBadInput;
   AttachCluster(cluster, solver);
   MonodromyRunResult result;
-  SystemFile stored;
-  stored.system = setup.system;
-  stored.start_parameters = setup.target;
-  stored.symmetries = setup.symmetries;
   // The start (from the cache, or a first solution at the task) comes before the output
   // directory, so that a task no start reaches leaves no partial run behind.
   const bool warm = WarmStart(setup, args.flags, solver, result, &cache);
-  std::optional<VectorXc> start;
-  if (warm) {
-    start = solver.solutions().representative(0);
-  } else {
-    // A first solution at the user's task: a random complex start pair tracked to it.
-    const Evaluator evaluator(setup.system);
-    Tracker tracker(evaluator);
-    RandomStream rng(args.flags.seed, 11);
-    for (int attempt = 0; attempt < 20 && !start && !InterruptFlag().load(); ++attempt) {
-      const StartPair pair = setup.make_start_pair(rng);
-      const PathResult path = tracker.Track(pair.x, pair.p, setup.target);
-      if (path.status == PathStatus::kSuccess && path.condition < options.max_condition) {
-        start = path.x;
-      }
-    }
-  }
+  const std::optional<VectorXc> start = warm ? solver.solutions().representative(0)
+                                             : ReachTask(setup, args.flags, options.max_condition);
   if (!start) {
     std::fprintf(stderr,
                  "%s: no regular solution could be reached at this task (is it in a special "
@@ -356,22 +384,8 @@ int RunMechanism(const MechanismCommandArgs& args, const MechanismSetup& setup,
   }
   std::string dir;
   if (!PrepareOutputDirectory(args.task_path, args.out, args.force, &dir)) return kExitBadInput;
-  const nlohmann::json run = {{"command", setup.command},
-                              {"flags", args.flags.ToJson()},
-                              {"certify", args.certify.ToJson()},
-                              {"cache", args.cache.ToJson()},
-                              {"svg", args.svg},
-                              {"selection", {{"filters", args.filters}, {"sort", args.sort}}}};
-  stored.start_solutions = {*start};
-  if (!WriteOutput(dir, "tasks.yaml", args.task_text) ||
-      !WriteOutput(dir, "run.json", run.dump(2) + "\n") ||
-      !WriteOutput(dir, "system.yaml", FormatSystemFile(stored))) {
-    return kExitRuntimeFailure;
-  }
-  if (warm) {
-    return Finish(dir, setup, solver, result, args.flags, args.certify, finish, cache, args.svg);
-  }
-  result = RunMonodromy(solver, args.flags, dir, setup.target, {*start}, nullptr);
+  if (!WriteRunDescription(dir, args, setup, *start)) return kExitRuntimeFailure;
+  if (!warm) result = RunMonodromy(solver, args.flags, dir, setup.target, {*start}, nullptr);
   return Finish(dir, setup, solver, result, args.flags, args.certify, finish, cache, args.svg);
 }
 

@@ -100,6 +100,71 @@ int FinishSolve(const std::string& dir, const SystemFile& file, MonodromySolver&
   return code;
 }
 
+// The checks of a system file that monodromy needs before it starts; false after printing
+// what is wrong.
+bool CheckSolveInput(const SolveArgs& args, const SystemFile& file) {
+  const PolynomialSystem& system = file.system;
+  if (file.target_parameters) {
+    ErrorList errors;
+    CheckFiniteParameters(args.system_path, "target_parameters", system.parameters,
+                          *file.target_parameters, &errors);
+    if (!errors.empty()) {
+      PrintErrors(errors);
+      return false;
+    }
+  }
+  if (system.num_parameters() == 0) {
+    std::fprintf(stderr, "%s: parameters: monodromy needs at least one parameter\n",
+                 args.system_path.c_str());
+    return false;
+  }
+  return CheckCertifyFlags(args.certify, system, args.flags);
+}
+
+// The start pair: the file's, or one built for a system affine in its parameters.
+bool ChooseStart(const SolveArgs& args, const SystemFile& file, VectorXc* base,
+                 std::vector<VectorXc>* starts) {
+  if (file.start_parameters && !file.start_solutions.empty()) {
+    *base = *file.start_parameters;
+    *starts = file.start_solutions;
+    return true;
+  }
+  if (file.start_parameters || !file.start_solutions.empty()) {
+    std::fprintf(stderr,
+                 "%s: give both start_parameters and start_solutions, or neither (synth then "
+                 "builds a start pair for systems affine in the parameters)\n",
+                 args.system_path.c_str());
+    return false;
+  }
+  const Evaluator evaluator(file.system);
+  RandomStream rng(args.flags.seed, 7);
+  StartPair pair;
+  std::string why;
+  if (!MakeAffineStartPair(file.system, evaluator, rng, &pair, &why)) {
+    std::fprintf(stderr, "%s: %s\n", args.system_path.c_str(), why.c_str());
+    return false;
+  }
+  *base = pair.p;
+  *starts = {pair.x};
+  return true;
+}
+
+// system.yaml (with the start pair) and run.json: what resume rereads. Without them the run
+// could not be resumed, so it is not started.
+bool WriteRunDescription(const std::string& dir, const SolveArgs& args, SystemFile stored,
+                         const VectorXc& base, const std::vector<VectorXc>& starts) {
+  stored.start_parameters = base;
+  stored.start_solutions = starts;
+  const nlohmann::json run = {
+      {"command", "solve"}, {"flags", args.flags.ToJson()}, {"certify", args.certify.ToJson()}};
+  if (!WriteOutput(dir, "system.yaml", FormatSystemFile(stored)) ||
+      !WriteOutput(dir, "run.json", run.dump(2) + "\n")) {
+    return false;
+  }
+  std::filesystem::remove(std::filesystem::path(dir) / kCheckpointFile);
+  return true;
+}
+
 int RunSolve(SolveArgs& args) {
   const auto started = std::chrono::steady_clock::now();
   Expected<SystemFile> file = ReadSystemFile(args.system_path);
@@ -113,64 +178,20 @@ int RunSolve(SolveArgs& args) {
     std::fprintf(stderr, "%s\n", why.c_str());
     return kExitBadInput;
   }
-  const PolynomialSystem& system = file->system;
-  if (file->target_parameters) {
-    ErrorList errors;
-    CheckFiniteParameters(args.system_path, "target_parameters", system.parameters,
-                          *file->target_parameters, &errors);
-    if (!errors.empty()) {
-      PrintErrors(errors);
-      return kExitBadInput;
-    }
-  }
-  if (system.num_parameters() == 0) {
-    std::fprintf(stderr, "%s: parameters: monodromy needs at least one parameter\n",
-                 args.system_path.c_str());
-    return kExitBadInput;
-  }
-  if (!CheckCertifyFlags(args.certify, system, args.flags)) return kExitBadInput;
+  if (!CheckSolveInput(args, *file)) return kExitBadInput;
   std::unique_ptr<Cluster> cluster;
-  if (int code = 0; !JoinClusterIfRequested(args.flags, system, &cluster, &code)) return code;
+  if (int code = 0; !JoinClusterIfRequested(args.flags, file->system, &cluster, &code)) {
+    return code;
+  }
   VectorXc base;
   std::vector<VectorXc> starts;
-  if (file->start_parameters && !file->start_solutions.empty()) {
-    base = *file->start_parameters;
-    starts = file->start_solutions;
-  } else if (file->start_parameters || !file->start_solutions.empty()) {
-    std::fprintf(stderr,
-                 "%s: give both start_parameters and start_solutions, or neither (synth then "
-                 "builds a start pair for systems affine in the parameters)\n",
-                 args.system_path.c_str());
-    return kExitBadInput;
-  } else {
-    const Evaluator evaluator(system);
-    RandomStream rng(args.flags.seed, 7);
-    StartPair pair;
-    if (!MakeAffineStartPair(system, evaluator, rng, &pair, &why)) {
-      std::fprintf(stderr, "%s: %s\n", args.system_path.c_str(), why.c_str());
-      return kExitBadInput;
-    }
-    base = pair.p;
-    starts = {pair.x};
-  }
+  if (!ChooseStart(args, *file, &base, &starts)) return kExitBadInput;
   if (!CheckSymmetries(*file, base, starts)) return kExitBadInput;
-  MonodromySolver solver(system, file->symmetries, options);
+  MonodromySolver solver(file->system, file->symmetries, options);
   if (!CheckLinearSolver(solver)) return kExitBadInput;
   std::string dir;
   if (!PrepareOutputDirectory(args.system_path, args.out, args.force, &dir)) return kExitBadInput;
-  // The run directory is self-contained: system.yaml and run.json are what resume rereads.
-  SystemFile stored = *file;
-  stored.start_parameters = base;
-  stored.start_solutions = starts;
-  nlohmann::json run = {
-      {"command", "solve"}, {"flags", args.flags.ToJson()}, {"certify", args.certify.ToJson()}};
-  // Without these two the run could not be resumed: no point in starting it.
-  if (!WriteOutput(dir, "system.yaml", FormatSystemFile(stored)) ||
-      !WriteOutput(dir, "run.json", run.dump(2) + "\n")) {
-    return kExitRuntimeFailure;
-  }
-  std::filesystem::remove(std::filesystem::path(dir) / kCheckpointFile);
-
+  if (!WriteRunDescription(dir, args, *file, base, starts)) return kExitRuntimeFailure;
   AttachCluster(cluster, solver);
   MonodromyRunResult result = RunMonodromy(solver, args.flags, dir, base, starts, nullptr);
   return FinishSolve(dir, *file, solver, result, args.flags, args.certify, started);

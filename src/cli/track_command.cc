@@ -30,95 +30,82 @@ struct TrackArgs {
   int threads = 0;
 };
 
+// `synth track --from RUN_DIR --target T.yaml`: the run's system, parameters and solutions,
+// and the target; false after printing what is wrong.
+bool ReadRunTrackInput(const TrackArgs& args, SystemFile* file, ErrorList& errors) {
+  namespace fs = std::filesystem;
+  const std::string system_path = (fs::path(args.from) / "system.yaml").string();
+  const std::string solutions_path = (fs::path(args.from) / "solutions.csv").string();
+  const std::string parameters_path = (fs::path(args.from) / "parameters.csv").string();
+  for (const std::string& path : {system_path, solutions_path, parameters_path}) {
+    if (!fs::is_regular_file(path)) {
+      errors.push_back(
+          {args.from, 0, 0, "--from", "not a synth run directory: " + path + " is missing"});
+    }
+  }
+  if (!errors.empty()) return false;
+  Expected<SystemFile> read = ReadSystemFile(system_path);
+  if (!read) return errors = read.error(), false;
+  *file = std::move(*read);
+  Expected<VectorXc> base = ReadParametersCsv(parameters_path, file->system.parameters);
+  if (!base) return errors = base.error(), false;
+  Expected<std::vector<VectorXc>> starts =
+      ReadPointsCsv(solutions_path, file->system.variables, "class", nullptr);
+  if (!starts) return errors = starts.error(), false;
+  Expected<VectorXc> target = ReadTargetFile(args.target, file->system.parameters);
+  if (!target) return errors = target.error(), false;
+  file->start_parameters = *base;
+  file->start_solutions = std::move(*starts);
+  file->target_parameters = *target;
+  CheckFiniteParameters(parameters_path, "start_parameters", file->system.parameters, *base,
+                        &errors);
+  return true;
+}
+
+// `synth track SYSTEM.yaml`: a system file with start_parameters, start_solutions and
+// target_parameters; false when it cannot be read.
+bool ReadSystemTrackInput(const TrackArgs& args, SystemFile* file, ErrorList& errors) {
+  Expected<SystemFile> read = ReadSystemFile(args.system_path);
+  if (!read) return errors = read.error(), false;
+  *file = std::move(*read);
+  for (const auto& [present, key] :
+       {std::pair{file->start_parameters.has_value(), "start_parameters"},
+        std::pair{file->target_parameters.has_value(), "target_parameters"},
+        std::pair{!file->start_solutions.empty(), "start_solutions"}}) {
+    if (!present) errors.push_back({args.system_path, 0, 0, key, "required by synth track"});
+  }
+  if (file->start_parameters) {
+    CheckFiniteParameters(args.system_path, "start_parameters", file->system.parameters,
+                          *file->start_parameters, &errors);
+  }
+  return true;
+}
+
 // The system, start parameters, start solutions and target of either form of the command;
 // false after printing what is wrong.
 bool ReadTrackInput(const TrackArgs& args, SystemFile* file, std::string* input_path) {
-  namespace fs = std::filesystem;
-  ErrorList errors;
-  if (args.from.empty() != args.target.empty()) {
+  const bool from_run = !args.from.empty();
+  if (from_run != !args.target.empty()) {
     std::fprintf(stderr, "synth track: give --from RUN_DIR together with --target TARGET.yaml\n");
     return false;
   }
-  if (!args.from.empty()) {
-    if (!args.system_path.empty()) {
-      std::fprintf(stderr, "synth track: give either SYSTEM.yaml or --from and --target\n");
-      return false;
-    }
-    const std::string system_path = (fs::path(args.from) / "system.yaml").string();
-    const std::string solutions_path = (fs::path(args.from) / "solutions.csv").string();
-    const std::string parameters_path = (fs::path(args.from) / "parameters.csv").string();
-    for (const std::string& path : {system_path, solutions_path, parameters_path}) {
-      if (!fs::is_regular_file(path)) {
-        errors.push_back(
-            {args.from, 0, 0, "--from", "not a synth run directory: " + path + " is missing"});
-      }
-    }
-    if (!errors.empty()) {
-      PrintErrors(errors);
-      return false;
-    }
-    Expected<SystemFile> read = ReadSystemFile(system_path);
-    if (!read) {
-      PrintErrors(read.error());
-      return false;
-    }
-    *file = std::move(*read);
-    Expected<VectorXc> base = ReadParametersCsv(parameters_path, file->system.parameters);
-    if (!base) {
-      PrintErrors(base.error());
-      return false;
-    }
-    Expected<std::vector<VectorXc>> starts =
-        ReadPointsCsv(solutions_path, file->system.variables, "class", nullptr);
-    if (!starts) {
-      PrintErrors(starts.error());
-      return false;
-    }
-    Expected<VectorXc> target = ReadTargetFile(args.target, file->system.parameters);
-    if (!target) {
-      PrintErrors(target.error());
-      return false;
-    }
-    file->start_parameters = *base;
-    file->start_solutions = std::move(*starts);
-    file->target_parameters = *target;
-    *input_path = args.target;
-    CheckFiniteParameters(parameters_path, "start_parameters", file->system.parameters, *base,
-                          &errors);
-  } else {
-    if (args.system_path.empty()) {
-      std::fprintf(stderr, "synth track: give SYSTEM.yaml, or --from RUN_DIR --target T.yaml\n");
-      return false;
-    }
-    Expected<SystemFile> read = ReadSystemFile(args.system_path);
-    if (!read) {
-      PrintErrors(read.error());
-      return false;
-    }
-    *file = std::move(*read);
-    *input_path = args.system_path;
-    if (!file->start_parameters) {
-      errors.push_back({args.system_path, 0, 0, "start_parameters", "required by synth track"});
-    }
-    if (!file->target_parameters) {
-      errors.push_back({args.system_path, 0, 0, "target_parameters", "required by synth track"});
-    }
-    if (file->start_solutions.empty()) {
-      errors.push_back({args.system_path, 0, 0, "start_solutions", "required by synth track"});
-    }
-    if (file->start_parameters) {
-      CheckFiniteParameters(args.system_path, "start_parameters", file->system.parameters,
-                            *file->start_parameters, &errors);
-    }
+  if (from_run == !args.system_path.empty()) {
+    std::fprintf(stderr,
+                 from_run ? "synth track: give either SYSTEM.yaml or --from and --target\n"
+                          : "synth track: give SYSTEM.yaml, or --from RUN_DIR --target T.yaml\n");
+    return false;
   }
-  if (file->target_parameters) {
+  ErrorList errors;
+  *input_path = from_run ? args.target : args.system_path;
+  const bool read =
+      from_run ? ReadRunTrackInput(args, file, errors) : ReadSystemTrackInput(args, file, errors);
+  if (read && file->target_parameters) {
     CheckFiniteParameters(*input_path, "target_parameters", file->system.parameters,
                           *file->target_parameters, &errors);
   }
-  for (std::size_t i = 0; i < file->start_solutions.size(); ++i) {
-    const VectorXc& x = file->start_solutions[i];
-    if (!x.allFinite()) {
-      errors.push_back({args.from.empty() ? args.system_path : args.from, 0, 0,
+  for (std::size_t i = 0; read && i < file->start_solutions.size(); ++i) {
+    if (!file->start_solutions[i].allFinite()) {
+      errors.push_back({from_run ? args.from : args.system_path, 0, 0,
                         "start_solutions[" + std::to_string(i) + "]",
                         "expected finite coordinates"});
     }
@@ -127,7 +114,7 @@ bool ReadTrackInput(const TrackArgs& args, SystemFile* file, std::string* input_
     PrintErrors(errors);
     return false;
   }
-  return true;
+  return read;
 }
 
 // Every start must be a solution at the start parameters (ReadTrackInput checked that all
