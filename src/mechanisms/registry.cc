@@ -8,11 +8,13 @@ namespace synth {
 
 const Mechanism& FourBarMechanism();
 const Mechanism& Watt1Mechanism();
+const Mechanism& BurmesterMechanism();
 
 std::span<const Mechanism* const> Mechanisms() {
   static const auto kMechanisms = std::to_array<const Mechanism*>({
       &FourBarMechanism(),
       &Watt1Mechanism(),
+      &BurmesterMechanism(),
   });
   return kMechanisms;
 }
