@@ -20,6 +20,7 @@ synth_add_cli_test(warm_start_cli_test synth_mechanisms)
 synth_add_cli_test(soundness_cli_test synth_solver)
 synth_add_cli_test(target_cli_test)
 synth_add_cli_test(rank_cli_test)
+synth_add_cli_test(interrupt_cli_test)
 # The bench/systems/ families solved to their published instances (seconds on 2 cores).
 synth_add_cli_test(benchmark_families_test)
 synth_add_cli_test(hostile_input_cli_test synth_solver)

@@ -81,7 +81,13 @@ constexpr double kZeroLength = 1e-8;
 constexpr double kTooFar = 1e3;
 constexpr double kMaxResidual = 1e-8;
 constexpr double kMaxClosure = 1e-6;
-// The second refinement starts 1e-8 away from a solution: tighter stopping rules than the
+// The canonical refinement starts from the first one's joints rounded to this fraction of the
+// task's extent (and rotations to this absolute step). Runs differ in the first refinement by
+// up to 1e-7 of the extent on long, ill-conditioned linkages (2 of Alt's 282 four-bars), so
+// a finer step would round them apart; from this close the refinement converges to the same
+// four-bar every time.
+constexpr double kCanonicalQuantum = 1e-4;
+// The second refinement starts up to 1e-4 away from a solution: tighter stopping rules than the
 // defaults let it reach the residual of the first one on long, ill-conditioned links.
 const RefineOptions kPolishOptions{.max_iterations = 200,
                                    .function_tolerance = 1e-20,
@@ -285,10 +291,9 @@ class FourBarPipeline {
 
  private:
   // Refines the decoded four-bar twice: once from the decoded joints, then, in its canonical
-  // labelling, from the result rounded to 1e-8 of the task's extent. Solutions found by
-  // different runs differ in their last bits, and so do their first refinements (by up to
-  // 1e-13 relative for long links); the second starts from the same rounded point in every
-  // run and so returns the same bits.
+  // labelling, from the result rounded to kCanonicalQuantum of the task's extent. Solutions
+  // found by different runs differ in their last bits, and so do their first refinements;
+  // the second starts from the same rounded point in every run and so returns the same bits.
   std::optional<FourBarCandidate> Refine(int c, MadeUpFourBar initial, const VectorXc& x) {
     if (task_.pivot_a) initial.A = *task_.pivot_a;
     if (task_.pivot_b) initial.B = *task_.pivot_b;
@@ -298,7 +303,7 @@ class FourBarPipeline {
     if (first.linkage.A.allFinite() && first.linkage.B.allFinite() && PreferRelabelled(start)) {
       start = Relabelled(start);
     }
-    const double quantum = 1e-8 * std::max(extent_.radius, 1e-300);
+    const double quantum = kCanonicalQuantum * std::max(extent_.radius, 1e-300);
     auto round = [quantum](double v) { return std::round(v / quantum) * quantum; };
     for (Eigen::Vector2d* joint : {&start.A, &start.B, &start.C0, &start.D0, &start.P0}) {
       *joint = joint->unaryExpr(round);
@@ -308,7 +313,9 @@ class FourBarPipeline {
     start.P0 = exact_.points.front();
     for (std::size_t j = 0; j < rotations.size() && j < first.coupler_rotations.size(); ++j) {
       const Complex theta = first.coupler_rotations[j];
-      rotations[j] = Complex(std::round(theta.real() * 1e8), std::round(theta.imag() * 1e8)) / 1e8;
+      rotations[j] = Complex(std::round(theta.real() / kCanonicalQuantum),
+                             std::round(theta.imag() / kCanonicalQuantum)) *
+                     kCanonicalQuantum;
     }
     const FourBarRefineResult refined =
         RefineFourBar(start, exact_.points, fixed_, kPolishOptions, rotations);
