@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Peer benchmark on Alt's nine-point problem: Macaulay2's MonodromySolver (Debian package
-# macaulay2) and synth on the same system (FORMULATIONS.md §1.2) at a random complex instance,
+# macaulay2) and synth on the same system (docs/formulations.md#four-bar-equations) at a random complex instance,
 # one after the other on this machine. Prints each run's solutions, paths, wall and CPU time,
 # and the ratios synth/Macaulay2.
 #

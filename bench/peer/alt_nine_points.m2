@@ -1,7 +1,7 @@
 -- Alt's nine-point problem for Macaulay2's MonodromySolver, in the formulation synth solves
--- (FORMULATIONS.md §1.2, Wampler, Morgan & Sommese 1992): unknowns x, xb, a, ab, y, yb, b, bb,
+-- (docs/formulations.md#four-bar-equations, Wampler, Morgan & Sommese 1992): unknowns x, xb, a, ab, y, yb, b, bb,
 -- g_j = θ_j − 1, h_j = θ̄_j − 1 (j = 1..8); parameters d_j = δ_j and e_j = δ̄_j.
--- The seed pair is the explicit one of FORMULATIONS.md §1.5. Prints one line
+-- The seed pair is the explicit one of docs/formulations.md#four-bar-start-pair. Prints one line
 --   solutions N, paths P, cpu seconds S, seed residual R
 -- Run by bench/peer/alt.sh; the seed comes from the environment (SYNTH_PEER_SEED, default 1).
 needsPackage "MonodromySolver"

@@ -4,12 +4,13 @@
 // C D P with coupler point P. Configuration 0 puts P at the first point P0; configuration j puts
 // P at P_j with the coupler turned by θ_j relative to configuration 0.
 //
-// Isotropic coordinates (docs FORMULATIONS.md §0): every planar vector z is carried as a pair
-// (z, z̄) of independent complex numbers; a configuration is real exactly when z̄ = conj(z).
+// Isotropic coordinates (docs/formulations.md#conventions): every planar vector z is carried as a
+// pair (z, z̄) of independent complex numbers; a configuration is real exactly when z̄ = conj(z).
 // Everything is relative to P0:
 //   a = A − P0, b = B − P0, x = C0 − P0, y = D0 − P0, δ_j = P_j − P0, γ_j = θ_j − 1.
 //
-// Equations, for j = 1..N−1 (Wampler, Morgan & Sommese 1992; FORMULATIONS.md §1.2):
+// Equations, for j = 1..N−1 (Wampler, Morgan & Sommese 1992;
+// docs/formulations.md#four-bar-equations):
 //   f_j: γ_j·x·(ā − δ̄_j) + γ̄_j·x̄·(a − δ_j) + δ_j·(ā − x̄) + δ̄_j·(a − x) − δ_j·δ̄_j = 0
 //   g_j: γ_j·y·(b̄ − δ̄_j) + γ̄_j·ȳ·(b − δ_j) + δ_j·(b̄ − ȳ) + δ̄_j·(b − y) − δ_j·δ̄_j = 0
 //   h_j: γ_j + γ̄_j + γ_j·γ̄_j = 0                                   (θ_j·θ̄_j = 1)
@@ -96,9 +97,9 @@ VectorXc FourBarParameters(FourBarVariant variant, const std::vector<Eigen::Vect
                            const std::vector<Eigen::Vector2d>& pivots = {});
 
 // The explicit start pair (StartPair of src/solver/start_pair.h: x solves F(x; p) = 0 and
-// ∂F/∂x is nonsingular there) of FORMULATIONS.md §1.5: x, x̄, a, ā, y, ȳ, b, b̄ complex normal;
-// θ_j = exp(i·u_j + 0.3·w_j) (u_j uniform on [0, 2π), w_j complex normal), θ̄_j = 1/θ_j;
-// f_j − g_j is linear in (δ_j, δ̄_j) and gives δ̄_j = α δ_j + β, which turns f_j into a
+// ∂F/∂x is nonsingular there) of docs/formulations.md#four-bar-start-pair: x, x̄, a, ā, y, ȳ,
+// b, b̄ complex normal; θ_j = exp(i·u_j + 0.3·w_j) (u_j uniform on [0, 2π), w_j complex normal),
+// θ̄_j = 1/θ_j; f_j − g_j is linear in (δ_j, δ̄_j) and gives δ̄_j = α δ_j + β, which turns f_j into a
 // quadratic in δ_j, of which one root is taken. For the fixed-pivot variants the drawn pivots
 // become parameters.
 StartPair MakeFourBarStartPair(FourBarVariant variant, RandomStream& rng);
@@ -112,7 +113,7 @@ struct FourBarLinkage {
   double len_AC = 0, len_BD = 0, len_CD = 0, len_CP = 0, len_DP = 0, len_AB = 0;
 };
 
-// The four-bar of a solution when it is real (FORMULATIONS.md §1.4): with
+// The four-bar of a solution when it is real (docs/formulations.md#four-bar-real-solutions): with
 // bound = tolerance·(1 + ‖solution‖), |x̄ − conj x|, |ā − conj a|, |ȳ − conj y|, |b̄ − conj b|,
 // |γ̄_j − conj γ_j| and ||1 + γ_j| − 1| must all be ≤ bound (given pivots are taken from the
 // parameters and tested the same way). Otherwise nullopt. Coordinates are the averages
@@ -121,9 +122,9 @@ std::optional<FourBarLinkage> DecodeRealFourBar(FourBarVariant variant, const Ve
                                                 const VectorXc& parameters, Eigen::Vector2d P0,
                                                 double tolerance = 1e-7);
 
-// Degenerate families of FORMULATIONS.md §1.4, tested in this order (the first that holds is
-// reported). "Small" means ≤ tolerance·scale, scale = the largest modulus among the pivot
-// coordinates (x, x̄, a, ā, y, ȳ, b, b̄) and the δ's (1 when all are 0).
+// Degenerate families of docs/formulations.md#four-bar-degenerate-families, tested in this order
+// (the first that holds is reported). "Small" means ≤ tolerance·scale, scale = the largest modulus
+// among the pivot coordinates (x, x̄, a, ā, y, ȳ, b, b̄) and the δ's (1 when all are 0).
 enum class FourBarDegeneracy {
   kNone,
   kNotFinite,               // a coordinate is NaN or infinite

@@ -78,7 +78,8 @@ Complex ToComplex(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 Eigen::Vector2d ToVector(Complex z) { return {z.real(), z.imag()}; }
 
 // Roots of the closure K + U·u − V·v = 0 with its bar copy and U·Ū = V·V̄ = 1, reduced to
-// K̄u·U² + (K̄K + ūu − v̄v)·U + ūK = 0 (FORMULATIONS.md §3.6). Returns the two values of U.
+// K̄u·U² + (K̄K + ūu − v̄v)·U + ūK = 0 (docs/formulations.md#watt-i-start-pair). Returns the two
+// values of U.
 std::array<Complex, 2> ClosureRoots(Complex k, Complex kb, Complex u, Complex ub, Complex v,
                                     Complex vb) {
   const Complex q2 = kb * u, q1 = kb * k + ub * u - vb * v, q0 = ub * k;
@@ -197,7 +198,7 @@ Watt1Problem BuildWatt1Problem(Watt1Variant variant) {
   }
 
   if (!Watt1PivotBGiven(variant)) {
-    // Ω (FORMULATIONS.md §2.2), for the plain and the barred coordinates alike.
+    // Ω (docs/formulations.md#watt-i-cognate), for the plain and the barred coordinates alike.
     SymmetryMap omega;
     omega.images.resize(layout.variables.size());
     auto images = [&](const std::array<ExprId, kWatt1NumJoints>& w, int offset) {

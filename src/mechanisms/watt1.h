@@ -1,5 +1,5 @@
 // Watt I six-bar motion generation: a Watt I six-bar whose end-effector link passes through N
-// given task poses (FORMULATIONS.md §2–3).
+// given task poses (docs/formulations.md#watt-i-six-bar-motion-generation).
 //
 // Topology (links and joints):
 //   0 ground A B · 1 crank A C E (ternary) · 2 rocker B D · 3 coupler C D F (ternary)
@@ -19,7 +19,7 @@
 //        R·(Ā + Θ̄₁(C̄ − Ā) + Θ̄₃(F̄ − C̄) − P̄) − F̄ = 0
 //   U_k: Θ_k·Θ̄_k − 1 = 0, k = 1..4
 // The substitution keeps straight parameter segments on the complexified circle R·R̄ = 1 of
-// real rotations (FORMULATIONS.md §3.5).
+// real rotations (docs/formulations.md#watt-i-unknowns-and-parameters).
 //
 // Unknowns (names in parentheses): the joints that are not prescribed, in the order
 // A, B, C, D, E, F, G, each with its bar (a ab b bb c cb d db e eb f fb g gb), then per pose
@@ -35,7 +35,7 @@
 //                           gives for "pivot A fixed" matches this variant.
 //   8 poses:                70 unknowns, about 1.68 million = 2 × ≈840,300 (orbits of Ω).
 //
-// The cognate Ω (FORMULATIONS.md §2.2; Sherman, Hauenstein & Wampler 2021), with
+// The cognate Ω (docs/formulations.md#watt-i-cognate; Sherman, Hauenstein & Wampler 2021), with
 // κ = (F − C)/(D − C), α = (E − A)/(E − C), β = (A − C)/(E − C):
 //   A' = A, B' = A + κ(B − A), C' = A + F − C, D' = A + κ(D − A), E' = A + α(F − C), F' = F,
 //   G' = α·F + β·G, (Θ₁', Θ₂', Θ₃', Θ₄') = (Θ₃, Θ₂, Θ₁, Θ₄), bars alike.
@@ -89,8 +89,8 @@ struct Watt1Problem {
 
 Watt1Problem BuildWatt1Problem(Watt1Variant variant);
 
-// The rigid map of FORMULATIONS.md §3.1 taking world coordinates to the normalised frame
-// (pose 1 at the origin with zero angle), and back.
+// The rigid map of docs/formulations.md#watt-i-normalisation taking world coordinates to the
+// normalised frame (pose 1 at the origin with zero angle), and back.
 struct Watt1Frame {
   Complex origin{0.0, 0.0};    // P₁
   Complex rotation{1.0, 0.0};  // Q₁
@@ -104,9 +104,10 @@ Watt1Frame Watt1FrameOf(const std::vector<Pose2>& poses);
 VectorXc Watt1Parameters(Watt1Variant variant, const std::vector<Pose2>& poses,
                          const std::vector<Eigen::Vector2d>& pivots = {});
 
-// The random start pair of FORMULATIONS.md §3.6 (complexified forward kinematics): joints
-// complex normal, Θ₁ = exp(i·u + 0.3·w), the four-bar and dyad closures solved as quadratics
-// (one root each at random), P_j from the dyad. Prescribed pivots become parameters.
+// The random start pair of docs/formulations.md#watt-i-start-pair (complexified forward
+// kinematics): joints complex normal, Θ₁ = exp(i·u + 0.3·w), the four-bar and dyad closures
+// solved as quadratics (one root each at random), P_j from the dyad. Prescribed pivots become
+// parameters.
 StartPair MakeWatt1StartPair(Watt1Variant variant, RandomStream& rng);
 
 // A physical six-bar in the world frame at pose 1.
@@ -141,7 +142,7 @@ Watt1Joints Watt1JointsOf(Watt1Variant variant, const VectorXc& solution,
 std::optional<std::array<Eigen::Vector2d, kWatt1NumJoints>> Watt1Cognate(
     const std::array<Eigen::Vector2d, kWatt1NumJoints>& joints);
 
-// Degenerate families of FORMULATIONS.md §3.7, tested in this order.
+// Degenerate families of docs/formulations.md#watt-i-degenerate-families, tested in this order.
 enum class Watt1Degeneracy {
   kNone,
   kNotFinite,

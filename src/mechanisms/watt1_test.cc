@@ -66,7 +66,7 @@ std::vector<Eigen::Vector2d> GivenPivots(Watt1Variant variant, const Joints& joi
 }
 
 TEST(Watt1Problem, HasTheSizesOfTheTable) {
-  // FORMULATIONS.md §3.4: unknowns 50/60/70, parameters 19/20/21.
+  // docs/formulations.md#watt-i-variants: unknowns 50/60/70, parameters 19/20/21.
   struct Row {
     Watt1Variant variant;
     int unknowns, parameters, orbit;
@@ -129,7 +129,8 @@ TEST(SampleWatt1Poses, KeepsEveryLinkRigid) {
   ASSERT_EQ(task.poses.size(), 8u);
   EXPECT_NEAR(task.poses[0].position.x(), 1.5, 1e-14);
   EXPECT_NEAR(task.poses[0].angle, 0.4, 1e-14);
-  // The loop equations of FORMULATIONS.md §3.3 hold at each pose in the world frame.
+  // The loop equations of docs/formulations.md#watt-i-equations hold at each pose in the world
+  // frame.
   auto c = [](const Eigen::Vector2d& v) { return Complex(v.x(), v.y()); };
   const Watt1Frame frame = Watt1FrameOf(task.poses);
   for (std::size_t j = 1; j < task.poses.size(); ++j) {
@@ -231,7 +232,7 @@ TEST(ClassifyWatt1Degeneracy, NamesZeroLengthLinksAndTheDyadOnTheCouplerJoint) {
   EXPECT_EQ(ClassifyWatt1Degeneracy(variant, x, p, 1e13), Watt1Degeneracy::kSingular);
 }
 
-// FORMULATIONS.md §3 acceptance for seven and eight poses: three monodromy loops from the
+// Seven and eight poses (docs/formulations.md#watt-i-variants): three monodromy loops from the
 // start pair grow the solution set, with estimates for each loop.
 TEST(Watt1Monodromy, ThreeLoopsFromTheStartPairFindNewSolutionsWithEstimates) {
   for (Watt1Variant variant : {Watt1Variant::kSevenPosesPivotA, Watt1Variant::kEightPoses}) {

@@ -8,10 +8,11 @@
 // radius about c of the smallest disc holding the task points and the initial joints, and the
 // answers are mapped back; residuals are reported in world length units and divided by s.
 //
-// RefineFourBar: four-bar path synthesis (fourbar.h, FORMULATIONS.md §1). Unknowns: the pivots
-// A, B, C0, D0 that are not fixed, and one coupler angle φ_j per task point j = 1..N−1.
-// Configuration 0 puts the coupler point at the first task point P0; configuration j turns the
-// coupler by φ_j and puts the coupler point at P_j, so C_j = P_j + e^{iφ_j}(C0 − P0) and
+// RefineFourBar: four-bar path synthesis (fourbar.h;
+// docs/formulations.md#four-bar-path-synthesis). Unknowns: the pivots A, B, C0, D0 that are not
+// fixed, and one coupler angle φ_j per task point j = 1..N−1. Configuration 0 puts the coupler
+// point at the first task point P0; configuration j turns the coupler by φ_j and puts the
+// coupler point at P_j, so C_j = P_j + e^{iφ_j}(C0 − P0) and
 // D_j = P_j + e^{iφ_j}(D0 − P0). Residuals, for j = 1..N−1:
 //   r_j = |C_j − A| − |C0 − A|,   s_j = |D_j − B| − |D0 − B|     (crank and rocker lengths).
 // This is the real form of f_j, g_j of fourbar.h divided by |C_j − A| + |C0 − A| (resp. for
@@ -35,11 +36,12 @@
 // synthesis is ill-conditioned: the coupler curve is fitted to the noise level, but the joints
 // can be off by 10–1000 times the point noise, depending on the linkage.
 //
-// RefineWatt1: Watt I six-bar motion generation (FORMULATIONS.md §2, §3). Unknowns: the joints
-// A..G at pose 1 that are not fixed, and per pose j = 2..N the rotation angles θ_kj of links
-// k = 1..4 from pose 1. A point X of link 5 (pose-1 world position) is at P_j + R_j(X − P_1) in
-// pose j, R_j = e^{i(φ_j − φ_1)}. Residuals are the three vector loops of §3.3 in real
-// coordinates (6 per pose):
+// RefineWatt1: Watt I six-bar motion generation
+// (docs/formulations.md#watt-i-six-bar-motion-generation). Unknowns: the joints A..G at pose 1
+// that are not fixed, and per pose j = 2..N the rotation angles θ_kj of links k = 1..4 from
+// pose 1. A point X of link 5 (pose-1 world position) is at P_j + R_j(X − P_1) in pose j,
+// R_j = e^{i(φ_j − φ_1)}. Residuals are the three vector loops of
+// docs/formulations.md#watt-i-equations in real coordinates (6 per pose):
 //   L1_j = A + e^{iθ1j}(C − A) + e^{iθ3j}(F − C) − P_j − R_j(F − P_1)
 //   L2_j = B + e^{iθ2j}(D − B) + e^{iθ3j}(F − D) − P_j − R_j(F − P_1)
 //   L3_j = A + e^{iθ1j}(E − A) + e^{iθ4j}(G − E) − P_j − R_j(G − P_1)
@@ -166,8 +168,8 @@ FourBarFitResult FitFourBar(const MadeUpFourBar& initial,
                             const FourBarFitOptions& options = {});
 
 // Joints of a Watt I six-bar at pose 1, world frame, in the order A, B, C, D, E, F, G
-// (watt1.h; FORMULATIONS.md §2.1: ground A B; link 1 A C E; link 2 B D; link 3 C D F;
-// link 4 E G; link 5 = end effector F G).
+// (watt1.h; docs/formulations.md#watt-i-topology): ground A B; link 1 A C E; link 2 B D;
+// link 3 C D F; link 4 E G; link 5 = end effector F G.
 using Watt1JointPositions = std::array<Eigen::Vector2d, kWatt1NumJoints>;
 // Rotation angles (radians) of links 1, 2, 3, 4 from pose 1 (the arguments of the Θ_k of
 // SampleWatt1Poses and the entries of Watt1Linkage::rotation_angles).
