@@ -1,6 +1,6 @@
 // Simulated monodromy runs on a population of known size, to measure how often the
 // capture–recapture intervals of capture_recapture.h cover the true count
-// (docs/ALGORITHMS.md §4, last item; docs/estimator-calibration.md gives the results).
+// (docs/algorithms.md §4, last item; docs/estimator-calibration.md gives the results).
 //
 // The model is the one the estimators assume (Hauenstein & Sherman 2020, arXiv:2005.00327, §3):
 // every loop acts on the N solutions as a fresh uniformly random permutation π. One run starts

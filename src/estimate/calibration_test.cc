@@ -84,7 +84,7 @@ TEST(SimulateMonodromyRun, HandlesAPopulationOfOne) {
 }
 
 TEST(Calibration, ChapmanIntervalsCoverTheTrueCountOnceRecapturesAreFrequent) {
-  // The acceptance test of docs/ALGORITHMS.md §4: over 1000 simulated runs with N = 500,
+  // The acceptance test of docs/algorithms.md §4: over 1000 simulated runs with N = 500,
   // the Chapman 95% interval covers N in at least 90% of the loops with R ≥ 20.
   CalibrationOptions options;
   options.population = 500;

@@ -1,6 +1,6 @@
 // Capture–mark–recapture estimates of the number of solutions from monodromy loops, following
 // Hauenstein & Sherman, "Using monodromy to statistically estimate the number of solutions"
-// (2020, arXiv:2005.00327, §3) and docs/ALGORITHMS.md §4.
+// (2020, arXiv:2005.00327, §3) and docs/algorithms.md §4.
 //
 // A monodromy loop k tracks its start points S (the solutions known when the loop was created,
 // the *marked* set) around a random loop in parameter space to its endpoints E. With

@@ -1,7 +1,7 @@
 // Generic start pairs (x0, p0) with F(x0; p0) = 0 and ∂F/∂x(x0; p0) nonsingular, for systems
 // that are affine in the parameters: F(x; p) = A(x)·p + b(x). Draw x0 at random, then take the
 // least-norm solution of A(x0)·p = −b(x0) plus a random null-space component, so that p0 is a
-// generic point of the solution fibre (ALGORITHMS.md §3).
+// generic point of the solution fibre (algorithms.md §3).
 #pragma once
 
 #include "src/core/random.h"
