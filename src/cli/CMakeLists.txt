@@ -2,7 +2,7 @@ synth_add_library(NAME cli_commands
   SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc target_run.cc
        estimate_command.cc
        fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
-       certificate_scope.cc
+       certificate_scope.cc help_format.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
        synth_analysis)
 if(CLI11_FOUND)
@@ -17,4 +17,5 @@ target_compile_definitions(synth PRIVATE SYNTH_VERSION="${PROJECT_VERSION}")
 # The executable lives at build/synth.
 set_target_properties(synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
-synth_add_test(NAME cli_commands_test SRCS certificate_scope_test.cc DEPS synth_cli_commands)
+synth_add_test(NAME cli_commands_test SRCS certificate_scope_test.cc help_format_test.cc
+               certification_exit_test.cc DEPS synth_cli_commands)

@@ -113,12 +113,20 @@ int RunCertify(CertifyArgs& args) {
     PrintScope(result, /*quiet=*/true);
   }
   std::printf("%s\n", krawczyk.BriefReport().c_str());
+  const std::string warning = UncertifiedPointsWarning(
+      krawczyk, args.directory.empty()
+                    ? "their 0-based rows of " + args.solutions_path + " are not written"
+                    : "listed by 0-based row of " + args.solutions_path +
+                          " as uncertified_points in certificate.json");
+  if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
   if (!args.directory.empty()) {
     nlohmann::json certificate;
     AddCertification(args.directory, result, certificate);
     WriteOutput(args.directory, "certificate.json", certificate.dump(2) + "\n");
   }
-  return result.complete() && krawczyk.AllCertifiedDistinct() ? kExitOk : kExitNotCertified;
+  // The rule of a run on the same set (CertificationExitCode): a solutions file carries no
+  // orbit structure, so no class can be short here.
+  return CertificationExitCode(result, /*short_orbits=*/0);
 }
 
 }  // namespace
@@ -139,9 +147,10 @@ Command RegisterCertify(CLI::App& app) {
       ->check(ThreadCountCheck());
   args->certify.certify = true;
   sub->add_option("--trace-direction", args->certify.direction,
-                  "Parameters moved by the pencil, comma-separated (default: all)");
+                  "Parameters moved by the pencil: comma-separated names, 'all', or 'auto' (probe a few "
+                  "pencils with short W' searches and use the cheapest)");
   sub->add_option("--trace-form", args->certify.form,
-                  "Variable defining the linear form (default: random)");
+                  "Variable defining the linear form (none: a random form)");
   sub->add_option("--trace-stale-loops", args->certify.other_stale_loops,
                   "The search for W' stops after N loops without a new point")
       ->check(CLI::PositiveNumber);

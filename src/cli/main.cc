@@ -1,5 +1,6 @@
 // The synth executable: parses the command line and dispatches to a subcommand.
 #include "src/cli/commands.h"
+#include "src/cli/help_format.h"
 #include "src/cli/run_support.h"
 
 #include <CLI/CLI.hpp>
@@ -11,15 +12,18 @@
 #endif
 
 int main(int argc, char** argv) {
-  CLI::App app{"synth: planar linkage synthesis by monodromy, with live estimates of the "
-               "solution count"};
+  CLI::App app{
+      "synth: planar linkage synthesis by monodromy, with live estimates of the "
+      "solution count"};
   app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
   app.require_subcommand(1);
+  synth::cli::ConfigureHelp(app);
   std::vector<synth::cli::Command> commands = {
-      synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
-      synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app),
-      synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app), synth::cli::RegisterCertify(app),
-      synth::cli::RegisterDraw(app)};
+      synth::cli::RegisterTrack(app),   synth::cli::RegisterSolve(app),
+      synth::cli::RegisterResume(app),  synth::cli::RegisterEstimate(app),
+      synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app),
+      synth::cli::RegisterCertify(app), synth::cli::RegisterDraw(app)};
+  synth::cli::AddHelpExamples(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

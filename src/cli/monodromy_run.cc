@@ -472,20 +472,64 @@ int ExitCodeFor(const MonodromySummary& summary, const CertificationResult* cert
       break;
   }
   if (certification && certification->requested) {
-    // A test cut short by Ctrl-C has not failed: the run was interrupted (and saved).
-    if (!certification->complete()) {
-      return InterruptFlag().load() ? kExitInterrupted : kExitNotCertified;
-    }
-    // A class with fewer points than its orbit: the set is known to be short.
-    if (summary.short_orbits > 0) return kExitNotCertified;
+    return CertificationExitCode(*certification, summary.short_orbits);
   }
   return kExitOk;
 }
 
+int CertificationExitCode(const CertificationResult& certification, std::int64_t short_orbits) {
+  // A test cut short by Ctrl-C has not failed: the run was interrupted (and saved).
+  if (!certification.complete()) {
+    return InterruptFlag().load() ? kExitInterrupted : kExitNotCertified;
+  }
+  // A class with fewer points than its orbit: the set is known to be short.
+  if (short_orbits > 0) return kExitNotCertified;
+  return kExitOk;
+}
+
+std::vector<int> UncertifiedPoints(const CertifySummary& krawczyk) {
+  std::vector<int> points;
+  for (std::size_t i = 0; i < krawczyk.certificates.size(); ++i) {
+    if (!krawczyk.certificates[i].certified) points.push_back(static_cast<int>(i));
+  }
+  return points;
+}
+
+std::string PointCertifiedColumn(const nlohmann::json& summary, int point) {
+  const auto found = summary.find("uncertified_points");
+  if (found == summary.end() || !found->is_array()) return "";
+  for (const nlohmann::json& index : *found) {
+    if (index.is_number_integer() && index.get<int>() == point) return "false";
+  }
+  return "true";
+}
+
+std::string UncertifiedPointsWarning(const CertifySummary& krawczyk, const std::string& where) {
+  const std::vector<int> points = UncertifiedPoints(krawczyk);
+  if (points.empty()) return "";
+  // The distinct reasons, in order of first appearance: a few words each.
+  std::vector<std::string> notes;
+  for (int p : points) {
+    const std::string& note = krawczyk.certificates[static_cast<std::size_t>(p)].note;
+    if (!note.empty() && std::find(notes.begin(), notes.end(), note) == notes.end()) {
+      notes.push_back(note);
+    }
+  }
+  std::string line = "warning: " + std::to_string(points.size()) + " of " +
+                     std::to_string(krawczyk.total) + " points not certified by Krawczyk's method";
+  for (std::size_t k = 0; k < notes.size() && k < 3; ++k) line += (k ? "; " : " (") + notes[k];
+  if (!notes.empty()) line += notes.size() > 3 ? "; ...)" : ")";
+  return line + ": " + where +
+         "; completeness does not depend on them, the exit code stays (docs/certificates.md, "
+         "\"Exit codes\")";
+}
+
 void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
   if (default_on) {
-    app.add_flag("--no-certify{false}", certify,
-                 "Skip the trace test and the per-solution certificates");
+    // A callback, not the "--no-certify{false}" form, which --help prints as it is written.
+    app.add_flag_callback(
+        "--no-certify", [this]() { certify = false; },
+        "Skip the trace test and the per-solution certificates");
   } else {
     app.add_flag("--certify", certify,
                  "After monodromy, certify completeness (trace test) and every solution "
@@ -495,10 +539,10 @@ void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
                  "Trace-test rounds: after a failed test monodromy continues, up to N tests")
       ->check(CLI::PositiveNumber);
   app.add_option("--trace-direction", direction,
-                 "Parameters moved by the trace test's pencil, comma-separated, 'all', or 'auto' "
-                 "(default: probe a few pencils with short W' searches and use the cheapest)");
+                 "Parameters moved by the trace test's pencil: comma-separated names, 'all', or "
+                 "'auto' (probe a few pencils with short W' searches and use the cheapest)");
   app.add_option("--trace-form", form,
-                 "Variable defining the trace test's linear form (default: a random form)");
+                 "Variable defining the trace test's linear form (none: a random form)");
   app.add_option("--trace-stale-loops", other_stale_loops,
                  "The trace test's search for W' stops after N loops without a new point")
       ->check(CLI::PositiveNumber);
@@ -624,6 +668,9 @@ CertifySummary CertifyPoints(const MonodromySolver& solver, const MonodromyFlags
   CertifySummary krawczyk =
       CertifySolutions(solver.evaluator(), points, solver.base_parameters(), options);
   if (!flags.quiet) std::fprintf(stderr, "%s\n", krawczyk.BriefReport().c_str());
+  const std::string warning = UncertifiedPointsWarning(
+      krawczyk, "marked certified=false in solutions.csv (and in linkages.csv)");
+  if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
   return krawczyk;
 }
 
@@ -1126,6 +1173,8 @@ void AddCertification(const std::string& directory, const CertificationResult& c
   AddScope(c, trace);
   summary["trace_test"] = trace;
   summary["certified_solutions"] = c.krawczyk.certified;
+  // Point indices (set.point(i)) for the finish step's per-candidate `certified` column.
+  summary["uncertified_points"] = UncertifiedPoints(c.krawczyk);
   summary["certificate_boxes_disjoint"] = c.krawczyk.boxes_disjoint;
   if (c.trace.performed) {
     EstimatorOptions estimator;

@@ -234,11 +234,32 @@ bool WriteSummary(const std::string& directory, const nlohmann::json& summary);
 bool CheckCertifyFlags(const CertifyFlags& certify, const PolynomialSystem& system,
                        const MonodromyFlags& flags);
 
-// Exit code for a finished run: 130 when interrupted, 1 when it failed, 3 when a requested
-// certificate failed, covers only the start component (the family was not shown irreducible)
-// or the set has a short orbit, else 0.
+// Exit code for a finished run: 130 when interrupted, 1 when it failed, else
+// CertificationExitCode of a requested certificate, else 0.
 int ExitCodeFor(const MonodromySummary& summary,
                 const CertificationResult* certification = nullptr);
+
+// The exit code a certificate gives a set, the same for a run and for `synth certify`:
+// 3 when completeness is not certified (the trace test failed, ran out of its budget, or
+// covers only the start component) or a class has fewer points than its orbit (short_orbits),
+// 130 when the test was cut short by Ctrl-C, else 0. A point that Krawczyk's method does not
+// certify does not make exit 3: exit 0 promises that no solution is missing, and such a point
+// is still one of the set's (it is flagged in solutions.csv, in linkages.csv and on stderr;
+// docs/certificates.md, "Exit codes").
+int CertificationExitCode(const CertificationResult& certification, std::int64_t short_orbits);
+
+// The indices (into the solver's points, set.point(i)) of the points whose Krawczyk
+// certificate failed, ascending. summary.json lists them as "uncertified_points".
+std::vector<int> UncertifiedPoints(const CertifySummary& krawczyk);
+
+// What linkages.csv's `certified` column says of the candidate decoded from point `point`,
+// from the summary WriteMonodromyOutputs returned: "true" or "false", or "" when no per-point
+// certificates were computed (--no-certify).
+std::string PointCertifiedColumn(const nlohmann::json& summary, int point);
+
+// One line for stderr: how many points Krawczyk's method did not certify and why, and `where`
+// they are marked; "" when every point is certified.
+std::string UncertifiedPointsWarning(const CertifySummary& krawczyk, const std::string& where);
 
 inline constexpr const char* kCheckpointFile = "checkpoint.txt";
 
