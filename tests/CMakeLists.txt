@@ -37,3 +37,14 @@ synth_add_test(NAME input_fuzz_test SRCS input_fuzz_test.cc DEPS synth_io LABELS
 if(TARGET input_fuzz_test)
   target_compile_definitions(input_fuzz_test PRIVATE SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# synth export's DXF read back by a DXF library (python3-ezdxf; skipped where it is missing).
+find_program(SYNTH_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SYNTH_PYTHON3)
+  add_test(NAME export_dxf_test
+           COMMAND ${SYNTH_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/export_dxf_test.py
+                   $<TARGET_FILE:synth> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/export_dxf)
+  set_tests_properties(export_dxf_test PROPERTIES LABELS integration SKIP_RETURN_CODE 77
+                       TIMEOUT 120)
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/export_dxf)
+endif()

@@ -2,9 +2,10 @@ synth_add_library(NAME cli_commands
   SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc target_run.cc
        estimate_command.cc
        fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
+       export_command.cc
        certificate_scope.cc help_format.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
-       synth_analysis)
+       synth_analysis synth_export)
 if(CLI11_FOUND)
   target_link_libraries(synth_cli_commands PUBLIC CLI11::CLI11)
 else()

@@ -12,9 +12,10 @@ namespace {
 // The app as main() builds it.
 std::vector<Command> RegisterAll(CLI::App& app) {
   ConfigureHelp(app);
-  std::vector<Command> commands = {RegisterTrack(app),    RegisterSolve(app),   RegisterResume(app),
-                                   RegisterEstimate(app), RegisterFourBar(app), RegisterWatt1(app),
-                                   RegisterCertify(app),  RegisterDraw(app)};
+  std::vector<Command> commands = {
+      RegisterTrack(app),    RegisterSolve(app),   RegisterResume(app),
+      RegisterEstimate(app), RegisterFourBar(app), RegisterWatt1(app),
+      RegisterCertify(app),  RegisterDraw(app),    RegisterExport(app)};
   AddHelpExamples(app);
   return commands;
 }

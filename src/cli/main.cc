@@ -22,7 +22,8 @@ int main(int argc, char** argv) {
       synth::cli::RegisterTrack(app),   synth::cli::RegisterSolve(app),
       synth::cli::RegisterResume(app),  synth::cli::RegisterEstimate(app),
       synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app),
-      synth::cli::RegisterCertify(app), synth::cli::RegisterDraw(app)};
+      synth::cli::RegisterCertify(app), synth::cli::RegisterDraw(app),
+      synth::cli::RegisterExport(app)};
   synth::cli::AddHelpExamples(app);
   try {
     app.parse(argc, argv);

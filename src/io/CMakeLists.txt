@@ -10,3 +10,10 @@ if(SYNTH_BUILD_TESTS)
          linkage_svg_test.cc solution_cache_test.cc
     DEPS synth_io tinyxml2::tinyxml2)
 endif()
+
+# `synth export` (a library of its own: it needs the motion sampling of synth_analysis).
+synth_add_library(NAME export SRCS linkage_export.cc linkage_export_format.cc
+  DEPS synth_io synth_analysis)
+if(SYNTH_BUILD_TESTS)
+  synth_add_test(NAME linkage_export_test SRCS linkage_export_test.cc DEPS synth_export)
+endif()
