@@ -349,7 +349,8 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
   WriteOutput(directory, "loops.csv", FormatLoopsCsv(result.summary.loops, result.estimates));
 
   WriteOutput(directory, "estimates.svg",
-              RenderRunEstimatesSvg(result.summary.loops, result.estimates, flags.window));
+              RenderRunEstimatesSvg(result.summary.loops, result.estimates, flags.window,
+                                    set.orbit_size()));
 
   const MonodromySummary& s = result.summary;
   nlohmann::json summary;

@@ -226,7 +226,8 @@ nlohmann::json EstimateJson(const Estimate& estimate) {
 }
 
 std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
-                                  std::span<const LoopEstimates> estimates, int window) {
+                                  std::span<const LoopEstimates> estimates, int window,
+                                  int orbit_size) {
   constexpr int kPanels = 4;
   std::vector<std::vector<EstimateSeriesPoint>> panels(kPanels);
   for (std::size_t k = 0; k < loops.size() && k < estimates.size(); ++k) {
@@ -243,7 +244,12 @@ std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
   }
   return RenderEstimatesSvg({"Likelihood ratio", "Lincoln-Petersen", "Chapman",
                              "Schnabel (window " + std::to_string(window) + ")"},
-                            panels, "Estimated number of solution classes per loop");
+                            panels,
+                            orbit_size > 1
+                                ? "Estimated number of solution classes per loop (each class: " +
+                                      std::to_string(orbit_size) + " solutions)"
+                                : "Estimated number of solutions per loop",
+                            {.counted = orbit_size > 1 ? "solution classes" : "solutions"});
 }
 
 ProgressReporter::ProgressReporter(bool quiet)

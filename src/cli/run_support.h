@@ -72,9 +72,11 @@ nlohmann::json EstimateJson(const Estimate& estimate);
 
 // estimates.svg of a monodromy run: one panel per estimator (likelihood ratio, Lincoln–Petersen,
 // Chapman, Schnabel over `window` loops) against the classes known. An interval that carries a
-// caveat is not drawn, and a note under its panel says at how many loops.
+// caveat is not drawn, and a note under its panel says at how many loops. The y axis says
+// "solutions" when each class is one solution (orbit_size 1), else "solution classes".
 std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
-                                  std::span<const LoopEstimates> estimates, int window);
+                                  std::span<const LoopEstimates> estimates, int window,
+                                  int orbit_size = 1);
 
 // Live progress: one updating line on a terminal, one plain line per loop otherwise.
 class ProgressReporter {

@@ -203,6 +203,8 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
     const bool few = loops[k].recaptured < kMinTrustedRecaptures;
     for (Estimate* estimate : {&e.lincoln_petersen, &e.chapman, &e.likelihood, &e.schnabel}) {
       if (!estimate->available) continue;
+      // N is at least the classes known: neither the estimate nor its lower end goes below.
+      estimate->value = std::max(estimate->value, known);
       estimate->low = std::max(estimate->low, known);
       estimate->high = std::max(estimate->high, estimate->low);
       // Schnabel's interval keeps its level at few recaptures (it is wide, often unbounded).

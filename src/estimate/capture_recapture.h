@@ -60,7 +60,7 @@ struct LoopCounts {
 // A point estimate with its confidence interval [low, high].
 struct Estimate {
   bool available = false;  // false: "no estimate yet" (report an empty field, not a number)
-  double value = 0;        // the point estimate β
+  double value = 0;        // the point estimate β (EstimateLoops: never below the known)
   double low = 0;          // lower end of the interval (EstimateLoops: never below the known)
   double high = 0;         // upper end of the interval; may be +infinity (Schnabel)
   // Null when the interval can be trusted at its nominal level; otherwise why not (for
@@ -110,8 +110,9 @@ inline constexpr std::int64_t kMinTrustedRecaptures = 5;
 inline constexpr const char* kFewRecapturesCaveat = "R < 5";
 
 // The estimates after each loop k = 0, 1, ...: Lincoln–Petersen, Chapman and the likelihood
-// ratio from loop k, Schnabel over loops max(0, k − window + 1) .. k. Every lower end is raised
-// to the classes known after the loop (known_after, or #S + #E − R), which N cannot be below,
+// ratio from loop k, Schnabel over loops max(0, k − window + 1) .. k. Every lower end (and
+// every estimate) is raised to the classes known after the loop (known_after, or
+// #S + #E − R), which N cannot be below,
 // and the single-loop intervals of a loop with fewer than kMinTrustedRecaptures recaptures
 // carry a caveat.
 // The options must pass Validate().

@@ -340,3 +340,24 @@ TEST(CramerRao, FallsWithEveryLoopAndAllowsAboutFivePercentAtHalfOfAlt) {
 
 }  // namespace
 }  // namespace synth
+
+namespace synth {
+namespace {
+
+TEST(EstimateLoops, NoEstimateOrLowerEndBelowTheKnownCount) {
+  // A loop of 40 of 1442 classes with 1 recapture: Chapman's normal interval alone reaches far
+  // below zero (β ≈ 840, ±1.96·√Var ≈ ±1160); with 1442 known nothing may go below 1442.
+  const std::vector<LoopCounts> loops = {{40, 40, 1, 1442}};
+  const LoopEstimates e = EstimateLoops(loops, {}).front();
+  const Estimate raw = Chapman(loops.front());
+  ASSERT_LT(raw.low, 0);  // the unclipped interval the issue saw
+  for (const Estimate* estimate : {&e.lincoln_petersen, &e.chapman, &e.likelihood, &e.schnabel}) {
+    ASSERT_TRUE(estimate->available);
+    EXPECT_GE(estimate->value, 1442);
+    EXPECT_GE(estimate->low, 1442);
+    EXPECT_GE(estimate->high, estimate->low);
+  }
+}
+
+}  // namespace
+}  // namespace synth

@@ -100,8 +100,13 @@ bool HasEstimate(const EstimateSeriesPoint& point) {
 
 class PanelRenderer {
  public:
-  PanelRenderer(const std::vector<EstimateSeriesPoint>& points, std::string* out)
-      : points_(points), out_(out) {
+  PanelRenderer(const std::vector<EstimateSeriesPoint>& points, const std::string& counted,
+                std::string* out)
+      : points_(points), counted_(counted), out_(out) {
+    // N is at least the count known: a lower end below it is drawn at it.
+    for (EstimateSeriesPoint& p : points_) {
+      if (std::isfinite(p.low) && std::isfinite(p.known)) p.low = std::max(p.low, p.known);
+    }
     std::stable_sort(
         points_.begin(), points_.end(),
         [](const EstimateSeriesPoint& a, const EstimateSeriesPoint& b) { return a.loop < b.loop; });
@@ -313,7 +318,7 @@ class PanelRenderer {
     const double label_y = PlotY0() + PlotHeight() / 2;
     out += "<text class=\"axis-label\" x=\"14\" y=\"" + Num(label_y) +
            "\" text-anchor=\"middle\" font-size=\"12\" transform=\"rotate(-90 14 " + Num(label_y) +
-           ")\">solutions</text>\n";
+           ")\">" + EscapeXml(counted_) + "</text>\n";
   }
 
   void RenderLegend() {
@@ -332,7 +337,8 @@ class PanelRenderer {
     out += "<line x1=\"" + Num(x + 205) + "\" y1=\"" + Num(y) + "\" x2=\"" + Num(x + 227) +
            "\" y2=\"" + Num(y) + "\" stroke=\"" + kKnownColor +
            "\" stroke-width=\"1.5\" stroke-dasharray=\"5,3\"/>\n";
-    out += "<text x=\"" + Num(x + 232) + "\" y=\"" + Num(y + 4) + "\">known solutions</text>\n";
+    out += "<text x=\"" + Num(x + 232) + "\" y=\"" + Num(y + 4) + "\">known " +
+           EscapeXml(counted_) + "</text>\n";
     out += "</g>\n";
     if (clipped_ > 0) {
       out += "<text class=\"note\" x=\"" + Num(x) + "\" y=\"" + Num(y + 24) +
@@ -349,6 +355,7 @@ class PanelRenderer {
   }
 
   std::vector<EstimateSeriesPoint> points_;
+  std::string counted_;
   std::string* out_;
   Axis x_;
   Axis y_;
@@ -388,7 +395,7 @@ std::string EscapeXml(const std::string& text) {
 
 std::string RenderEstimatesSvg(const std::vector<std::string>& panel_titles,
                                const std::vector<std::vector<EstimateSeriesPoint>>& panels,
-                               const std::string& title) {
+                               const std::string& title, const EstimatesPlotOptions& options) {
   const int count = static_cast<int>(panels.size());
   const int columns = std::clamp(count, 1, kPanelsPerRow);
   const int rows = std::max(1, (count + kPanelsPerRow - 1) / kPanelsPerRow);
@@ -414,7 +421,7 @@ std::string RenderEstimatesSvg(const std::vector<std::string>& panel_titles,
     const double y = kOuterMargin + kTitleHeight + row * (kPanelHeight + kPanelGap);
     const std::string panel_title =
         static_cast<std::size_t>(i) < panel_titles.size() ? panel_titles[i] : std::string();
-    PanelRenderer(panels[i], &out).Render(panel_title, i, x, y);
+    PanelRenderer(panels[i], options.counted, &out).Render(panel_title, i, x, y);
   }
   out += "</svg>\n";
   return out;

@@ -151,5 +151,35 @@ TEST(EstimatesSvg, CountsTheLoopsDrawnWithoutAnInterval) {
   EXPECT_EQ(RenderEstimatesSvg({"p"}, {Series(80.0)}, "t").find("no interval"), std::string::npos);
 }
 
+TEST(EstimatesSvg, DrawsNoLowerEndBelowTheKnownCount) {
+  std::vector<EstimateSeriesPoint> points = Series(80.0);
+  points[5].low = -1493;  // a normal interval's lower end far below the 30 known
+  const std::string svg = RenderEstimatesSvg({"p"}, {points}, "t");
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(svg.c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* panel = Panels(doc.RootElement()).at(0);
+  const tinyxml2::XMLElement* ticks = ChildWithClass(panel, "g", "ticks");
+  ASSERT_NE(ticks, nullptr);
+  int labels = 0;
+  for (const tinyxml2::XMLElement* t = ticks->FirstChildElement("text"); t != nullptr;
+       t = t->NextSiblingElement("text")) {
+    ++labels;
+    // The y axis reaches down to the smallest value drawn: the known count, not -1493.
+    EXPECT_NE(t->GetText()[0], '-') << t->GetText();
+  }
+  EXPECT_GT(labels, 4);
+}
+
+TEST(EstimatesSvg, TheAxisSaysWhatIsCounted) {
+  const std::string solutions = RenderEstimatesSvg({"p"}, {Series(80.0)}, "t");
+  EXPECT_NE(solutions.find(">solutions</text>"), std::string::npos);
+  EXPECT_NE(solutions.find(">known solutions</text>"), std::string::npos);
+  const std::string classes =
+      RenderEstimatesSvg({"p"}, {Series(80.0)}, "t", {.counted = "solution classes"});
+  EXPECT_NE(classes.find(">solution classes</text>"), std::string::npos);
+  EXPECT_NE(classes.find(">known solution classes</text>"), std::string::npos);
+  EXPECT_EQ(classes.find(">solutions</text>"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace synth
