@@ -3,7 +3,7 @@ synth_add_library(NAME cli_commands
        estimate_command.cc
        fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
        export_command.cc
-       certificate_scope.cc help_format.cc
+       certificate_scope.cc help_format.cc progress.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
        synth_analysis synth_export)
 if(CLI11_FOUND)
@@ -19,4 +19,4 @@ target_compile_definitions(synth PRIVATE SYNTH_VERSION="${PROJECT_VERSION}")
 set_target_properties(synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
 synth_add_test(NAME cli_commands_test SRCS certificate_scope_test.cc help_format_test.cc
-               certification_exit_test.cc DEPS synth_cli_commands)
+               certification_exit_test.cc progress_test.cc DEPS synth_cli_commands)

@@ -228,7 +228,10 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
   }
   InstallInterruptHandler();
   const std::string checkpoint_path = (std::filesystem::path(directory) / kCheckpointFile).string();
-  ProgressReporter reporter(flags.quiet);
+  const MonodromyOptions solver_options = flags.ToOptions();
+  ProgressReporter reporter({.quiet = flags.quiet,
+                             .stale_loops = solver_options.stale_loops,
+                             .stale_min_paths = solver_options.stale_min_paths});
   EstimatorOptions estimator;
   estimator.window = flags.window;
   std::vector<LoopRecord> history = resume ? resume->loops : std::vector<LoopRecord>{};

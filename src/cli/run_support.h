@@ -2,6 +2,7 @@
 // JSON and the SIGINT flag. Only the CLI prints; algorithms report through callbacks.
 #pragma once
 
+#include "src/cli/progress.h"
 #include "src/core/error.h"
 #include "src/estimate/capture_recapture.h"
 #include "src/solver/monodromy.h"
@@ -77,23 +78,5 @@ nlohmann::json EstimateJson(const Estimate& estimate);
 std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
                                   std::span<const LoopEstimates> estimates, int window,
                                   int orbit_size = 1);
-
-// Live progress: one updating line on a terminal, one plain line per loop otherwise.
-class ProgressReporter {
- public:
-  explicit ProgressReporter(bool quiet);
-  void OnPass(const PassProgress& progress);
-  void OnLoop(const LoopRecord& record, const LoopEstimates& estimates, int orbit_size);
-  void Finish();
-
- private:
-  bool quiet_;
-  bool terminal_;
-  bool line_open_ = false;
-  std::chrono::steady_clock::time_point start_;
-  std::int64_t paths_before_pass_ = 0;
-  std::int64_t total_paths_ = 0;
-  std::int64_t failures_ = 0;
-};
 
 }  // namespace synth::cli
