@@ -77,7 +77,12 @@ std::string FormatProgressStatus(const ProgressStatus& s) {
   char tail[160];
   std::snprintf(tail, sizeof tail, ", %.0f paths/s, %lld failures, ETA %s", s.paths_per_second,
                 static_cast<long long>(s.failures), FormatDuration(s.eta_seconds).c_str());
-  return head + KnownText(s.known, s.orbit_size) + ", estimate " +
+  std::string retracks;
+  if (s.retracks_total > 0) {
+    retracks = " (re-tracking " + std::to_string(s.retracks_done) + "/" +
+               std::to_string(s.retracks_total) + " paths that met)";
+  }
+  return head + KnownText(s.known, s.orbit_size) + retracks + ", estimate " +
          FormatEstimate(s.estimate, s.known) + tail;
 }
 
@@ -97,6 +102,8 @@ void ProgressReporter::OnPass(const PassProgress& p) {
   status.loop = p.loop;
   status.paths_done = p.paths_done;
   status.paths_total = p.paths_total;
+  status.retracks_done = p.retracks_done;
+  status.retracks_total = p.retracks_total;
   status.known = p.known;
   status.orbit_size = orbit_size_;
   status.estimate = last_estimate_;

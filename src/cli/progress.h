@@ -18,8 +18,10 @@ std::string FormatDuration(double seconds);
 
 // What the ETA of a monodromy run is computed from.
 struct EtaInputs {
-  std::int64_t known = 0;  // classes known
-  double estimate = 0;     // estimated total classes; NaN or <= 0: no estimate yet
+  std::int64_t retracks_done = 0;   // collided paths re-tracked after the pass
+  std::int64_t retracks_total = 0;  // 0: not re-tracking
+  std::int64_t known = 0;           // classes known
+  double estimate = 0;              // estimated total classes; NaN or <= 0: no estimate yet
   std::int64_t paths_left_in_loop = 0;
   int stale_loops = 2;               // loops with nothing new that end the run
   std::int64_t stale_min_paths = 0;  // ...and the paths they must track together
@@ -38,9 +40,11 @@ struct ProgressStatus {
   int loop = 0;
   std::int64_t paths_done = 0;
   std::int64_t paths_total = 0;
-  std::int64_t known = 0;  // classes
-  int orbit_size = 1;      // points per class
-  Estimate estimate;       // of the classes (the likelihood ratio; else Schnabel)
+  std::int64_t retracks_done = 0;   // collided paths re-tracked after the pass
+  std::int64_t retracks_total = 0;  // 0: not re-tracking
+  std::int64_t known = 0;           // classes
+  int orbit_size = 1;               // points per class
+  Estimate estimate;                // of the classes (the likelihood ratio; else Schnabel)
   double paths_per_second = 0;
   std::int64_t failures = 0;
   double eta_seconds = 0;  // NaN: not known yet

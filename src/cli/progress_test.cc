@@ -81,6 +81,12 @@ TEST(Progress, TheStatusLineHasElapsedPathsAndEta) {
   EXPECT_EQ(FormatProgressStatus(status),
             "[1m05s] loop 12: 340/1442 paths (24%), known 1442 classes (8652 points), estimate "
             "1450 [1442, 1467], 850 paths/s, 3 failures, ETA 35s");
+  status.retracks_done = 7;
+  status.retracks_total = 40;
+  EXPECT_NE(FormatProgressStatus(status).find("(8652 points) (re-tracking 7/40 paths that met)"),
+            std::string::npos)
+      << FormatProgressStatus(status);
+  status.retracks_total = 0;
   status.orbit_size = 1;
   status.estimate = {};
   status.eta_seconds = std::nan("");

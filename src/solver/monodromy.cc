@@ -638,7 +638,25 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       std::sort(colliding.begin(), colliding.end());
       if (round == 0) {
         record.jumps = static_cast<std::int64_t>(colliding.size());
+        // Serial and possibly long (late Watt I loops): progress goes on meanwhile.
+        auto last_retrack_callback = Clock::now();
+        std::int64_t retracked = 0;
         for (int i : colliding) {
+          if (callbacks.on_progress &&
+              SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
+            last_retrack_callback = Clock::now();
+            PassProgress progress;
+            progress.loop = loop_index;
+            progress.paths_done = num_starts;
+            progress.paths_total = num_starts;
+            progress.failures = failed_so_far.load();
+            progress.known = solutions_->num_classes();
+            progress.seconds_in_pass = SecondsSince(loop_t0);
+            progress.retracks_done = retracked;
+            progress.retracks_total = record.jumps;
+            callbacks.on_progress(progress);
+          }
+          ++retracked;
           // The whole triangle from the representative: a handover's segment is suspect too.
           const LoopStart from_base{&solutions_->representative(i), false};
           segments_tracked_ +=

@@ -208,6 +208,10 @@ struct PassProgress {
   std::int64_t failures = 0;
   std::int64_t known = 0;
   double seconds_in_pass = 0;
+  // After the pass: the paths that ended in one class, re-tracked one by one with stricter
+  // steps (jump detection), done so far of the total (0 of 0 during the pass).
+  std::int64_t retracks_done = 0;
+  std::int64_t retracks_total = 0;
 };
 
 struct MonodromyCallbacks {
