@@ -21,6 +21,7 @@ synth_add_cli_test(target_cli_test)
 # The bench/systems/ families solved to their published instances (seconds on 2 cores).
 synth_add_cli_test(benchmark_families_test)
 synth_add_cli_test(hostile_input_cli_test synth_solver)
+synth_add_cli_test(command_line_cli_test synth_export)
 
 synth_add_cli_test(mpi_cli_test)
 if(TARGET mpi_cli_test)

@@ -113,11 +113,16 @@ int RunCertify(CertifyArgs& args) {
     PrintScope(result, /*quiet=*/true);
   }
   std::printf("%s\n", krawczyk.BriefReport().c_str());
+  std::string rows;
+  for (int point : UncertifiedPoints(krawczyk)) {
+    rows += (rows.empty() ? "" : ", ") + std::to_string(point + 1);
+  }
   const std::string warning = UncertifiedPointsWarning(
-      krawczyk, args.directory.empty()
-                    ? "their 0-based rows of " + args.solutions_path + " are not written"
-                    : "listed by 0-based row of " + args.solutions_path +
-                          " as uncertified_points in certificate.json");
+      krawczyk, "data row" + std::string(rows.find(',') == std::string::npos ? " " : "s ") + rows +
+                    " of " + args.solutions_path +
+                    (args.directory.empty() ? ""
+                                            : " (uncertified_points in certificate.json, "
+                                              "0-based)"));
   if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
   if (!args.directory.empty()) {
     nlohmann::json certificate;
@@ -146,9 +151,10 @@ Command RegisterCertify(CLI::App& app) {
   sub->add_option("--threads", args->flags.threads, "Worker threads (0 = all cores)")
       ->check(ThreadCountCheck());
   args->certify.certify = true;
-  sub->add_option("--trace-direction", args->certify.direction,
-                  "Parameters moved by the pencil: comma-separated names, 'all', or 'auto' (probe a few "
-                  "pencils with short W' searches and use the cheapest)");
+  sub->add_option(
+      "--trace-direction", args->certify.direction,
+      "Parameters moved by the pencil: comma-separated names, 'all', or 'auto' (probe a few "
+      "pencils with short W' searches and use the cheapest)");
   sub->add_option("--trace-form", args->certify.form,
                   "Variable defining the linear form (none: a random form)");
   sub->add_option("--trace-stale-loops", args->certify.other_stale_loops,

@@ -1,0 +1,103 @@
+// The command line as a user meets it: a run and `synth certify` agree on the exit code of
+// one set (docs/certificates.md, "Exit codes"), `synth export` reads a run directory, and
+// every command's --help shows defaults and an example.
+#include "src/io/csv.h"
+#include "src/io/file_util.h"
+#include "src/io/linkage_export.h"
+#include "tests/temp_dir_fixture.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+namespace synth {
+namespace {
+
+using testing::CommandResult;
+using testing::RunSynth;
+
+class CommandLineTest : public testing::TempDirTest {
+ protected:
+  CommandLineTest() : TempDirTest("synth_command_line_test") {}
+};
+
+TEST_F(CommandLineTest, ARunAndCertifyAgreeAndAnUncertifiedPointIsFlaggedNotExit3) {
+  const std::string task = std::string(SYNTH_SOURCE_DIR) + "/tasks/quadratic.yaml";
+  const std::string run = Path("run");
+  const CommandResult solved = RunSynth("solve " + task + " --quiet --certify --out " + run);
+  ASSERT_EQ(solved.exit_code, 0) << solved.output;
+  const CommandResult certified = RunSynth("certify " + run + " --quiet");
+  EXPECT_EQ(certified.exit_code, solved.exit_code) << certified.output;
+
+  // The same set with its first point moved by 1e-5: still an approximation of that solution
+  // (the trace test passes), but no longer one Krawczyk's method certifies.
+  Expected<CsvTable> table = ReadCsvFile(run + "/solutions.csv");
+  ASSERT_TRUE(table.has_value());
+  std::string& x = table->rows[0][static_cast<std::size_t>(table->Column("x_re"))];
+  x = FormatNumber(*ParseNumber(x) + 1e-5);
+  std::string error;
+  ASSERT_TRUE(WriteFileAtomically(run + "/solutions.csv", FormatCsv(*table), &error)) << error;
+  const CommandResult moved = RunSynth("certify " + run + " --quiet");
+  ASSERT_NE(moved.output.find("trace test: passed"), std::string::npos) << moved.output;
+  EXPECT_NE(moved.output.find("certify: 3/4 certified"), std::string::npos) << moved.output;
+  EXPECT_EQ(moved.exit_code, 0) << moved.output;
+  EXPECT_NE(moved.output.find("warning: 1 of 4 points not certified"), std::string::npos)
+      << moved.output;
+  EXPECT_NE(moved.output.find("data row 1 of"), std::string::npos) << moved.output;
+  Expected<std::string> certificate = ReadTextFile(run + "/certificate.json");
+  ASSERT_TRUE(certificate.has_value());
+  EXPECT_EQ(nlohmann::json::parse(*certificate)["uncertified_points"], nlohmann::json::array({0}));
+}
+
+TEST_F(CommandLineTest, ExportWritesEachFormatAndRefusesWhatIsNotThere) {
+  const std::string run = Path("five");
+  const CommandResult solved = RunSynth("fourbar " + std::string(SYNTH_SOURCE_DIR) +
+                                        "/tasks/fourbar-five-points.yaml --quiet --no-certify "
+                                        "--out " +
+                                        run);
+  ASSERT_EQ(solved.exit_code, 0) << solved.output;
+  Expected<CsvTable> linkages = ReadCsvFile(run + "/linkages.csv");
+  ASSERT_TRUE(linkages.has_value());
+  const double c_x = *ParseNumber(linkages->rows[0][linkages->Column("C_x")]);
+  for (const char* format : {"json", "csv", "dxf"}) {
+    const CommandResult exported = RunSynth("export " + run + " --candidate 0 --format " + format);
+    ASSERT_EQ(exported.exit_code, 0) << exported.output;
+    EXPECT_TRUE(std::filesystem::exists(run + "/export/candidate-0." + format));
+  }
+  Expected<std::string> json = ReadTextFile(run + "/export/candidate-0.json");
+  ASSERT_TRUE(json.has_value());
+  Expected<LinkageExport> back = ParseExportJson(*json, "candidate-0.json");
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->joints[2].name, "C");
+  EXPECT_EQ(back->joints[2].at.x(), c_x);
+  EXPECT_EQ(back->tasks.size(), 5u);
+  const CommandResult to_stdout = RunSynth("export " + run + " --format csv --out -");
+  EXPECT_EQ(to_stdout.output.rfind("record,name,index,x,y,value\n", 0), 0u) << to_stdout.output;
+
+  const CommandResult missing = RunSynth("export " + run + " --candidate 999");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_NE(missing.output.find("no candidate 999"), std::string::npos) << missing.output;
+  const CommandResult bad_format = RunSynth("export " + run + " --format step");
+  EXPECT_EQ(bad_format.exit_code, 2) << bad_format.output;
+  const CommandResult not_a_run = RunSynth("export " + Path("nothing"));
+  EXPECT_EQ(not_a_run.exit_code, 2) << not_a_run.output;
+}
+
+TEST_F(CommandLineTest, HelpShowsDefaultsAndAnExample) {
+  for (const char* command : {"solve", "fourbar", "watt1", "certify", "export", "draw"}) {
+    const CommandResult help = RunSynth(std::string(command) + " --help");
+    EXPECT_EQ(help.exit_code, 0) << help.output;
+    EXPECT_NE(help.output.find("Example:\n  synth " + std::string(command)), std::string::npos)
+        << help.output;
+    EXPECT_EQ(help.output.find("{false}"), std::string::npos) << help.output;
+  }
+  const CommandResult fourbar = RunSynth("fourbar --help");
+  EXPECT_NE(fourbar.output.find("(same seed, same result) [default: 1]"), std::string::npos)
+      << fourbar.output;
+  EXPECT_NE(fourbar.output.find("Schnabel rolling window (loops) [default: 3]"), std::string::npos)
+      << fourbar.output;
+}
+
+}  // namespace
+}  // namespace synth
