@@ -4,11 +4,13 @@
 #include "src/io/csv.h"
 #include "src/io/file_util.h"
 #include "src/io/linkage_export.h"
+#include "src/io/task_file.h"
 #include "tests/temp_dir_fixture.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <string>
 
 namespace synth {
@@ -82,6 +84,54 @@ TEST_F(CommandLineTest, ExportWritesEachFormatAndRefusesWhatIsNotThere) {
   EXPECT_EQ(bad_format.exit_code, 2) << bad_format.output;
   const CommandResult not_a_run = RunSynth("export " + Path("nothing"));
   EXPECT_EQ(not_a_run.exit_code, 2) << not_a_run.output;
+}
+
+TEST_F(CommandLineTest, AWatt1ExportCarriesItsTaskFrameOnLink5) {
+  const std::string run = Path("watt1");
+  const std::string task = std::string(SYNTH_SOURCE_DIR) + "/tasks/watt1-six-poses.yaml";
+  const CommandResult solved =
+      RunSynth("watt1 " + task + " --quiet --seed 3 --target-count 200 --out " + run);
+  ASSERT_EQ(solved.exit_code, 0) << solved.output;
+  const CommandResult exported = RunSynth("export " + run + " --format json --out -");
+  ASSERT_EQ(exported.exit_code, 0) << exported.output;
+  Expected<LinkageExport> linkage = ParseExportJson(exported.output, "stdout");
+  ASSERT_TRUE(linkage.has_value()) << exported.output;
+  ASSERT_TRUE(linkage->frame_on_link5.has_value());
+  Expected<Watt1Task> poses = ReadWatt1Task(task);
+  ASSERT_TRUE(poses.has_value());
+  ASSERT_EQ(linkage->tasks.size(), poses->poses.size());
+  // At every pose, the offset carried by link 5 (F, and the direction F→G) lands on the task
+  // frame: the same offset for all poses, since link 5 is rigid.
+  const FrameOffset& offset = *linkage->frame_on_link5;
+  for (std::size_t k = 0; k < poses->poses.size(); ++k) {
+    Eigen::Vector2d f, g;
+    for (const NamedPoint& joint : linkage->tasks[k].joints) {
+      if (joint.name == "F") f = joint.at;
+      if (joint.name == "G") g = joint.at;
+    }
+    const double axis = std::atan2((g - f).y(), (g - f).x());
+    const Eigen::Vector2d origin =
+        f +
+        Eigen::Vector2d(std::cos(axis) * offset.origin.x() - std::sin(axis) * offset.origin.y(),
+                        std::sin(axis) * offset.origin.x() + std::cos(axis) * offset.origin.y());
+    EXPECT_NEAR((origin - poses->poses[k].position).norm(), 0, 1e-9) << "pose " << k;
+    const double angle =
+        std::remainder(axis + offset.angle_deg * M_PI / 180 - poses->poses[k].angle, 2 * M_PI);
+    EXPECT_NEAR(angle, 0, 1e-9) << "pose " << k;
+  }
+  EXPECT_EQ(linkage->curve_point, "end_effector");
+  ASSERT_FALSE(linkage->curve.empty());
+  // The end-effector curve is sampled on the assembly of pose 1, through pose 1: a sample lies
+  // within one sample spacing of it.
+  const std::vector<Eigen::Vector2d>& curve = linkage->curve.front().points;
+  double nearest = INFINITY;
+  double spacing = 0;
+  for (std::size_t k = 0; k < curve.size(); ++k) {
+    nearest = std::min(nearest, (curve[k] - poses->poses[0].position).norm());
+    if (k > 0) spacing = std::max(spacing, (curve[k] - curve[k - 1]).norm());
+  }
+  EXPECT_GE(curve.size(), 60u);
+  EXPECT_LE(nearest, spacing);
 }
 
 TEST_F(CommandLineTest, HelpShowsDefaultsAndAnExample) {

@@ -302,6 +302,40 @@ void WriteDxfHeader(DxfWriter& dxf, const Eigen::Vector2d& low, const Eigen::Vec
   dxf.Pair(0, "ENDSEC");
 }
 
+// The layers the entities use, with a colour each (AutoCAD colour index), declared so that a
+// reader that wants its tables finds them; every line is continuous.
+void WriteDxfTables(DxfWriter& dxf, const LinkageExport& linkage) {
+  std::vector<std::pair<std::string, int>> layers = {
+      {"GROUND", 8},      {"LINKS", 7}, {"JOINT_MARKS", 5},        {"LABELS", 7},
+      {"TASK_POINTS", 1}, {"CURVE", 3}, {"CURVE_OTHER_CIRCUIT", 9}};
+  for (const NamedPoint& joint : linkage.joints) layers.push_back({"JOINT_" + joint.name, 5});
+  dxf.Pair(0, "SECTION");
+  dxf.Pair(2, "TABLES");
+  dxf.Pair(0, "TABLE");
+  dxf.Pair(2, "LTYPE");
+  dxf.Pair(70, "1");
+  dxf.Pair(0, "LTYPE");
+  dxf.Pair(2, "CONTINUOUS");
+  dxf.Pair(70, "0");
+  dxf.Pair(3, "Solid line");
+  dxf.Pair(72, "65");
+  dxf.Pair(73, "0");
+  dxf.Number(40, 0.0);
+  dxf.Pair(0, "ENDTAB");
+  dxf.Pair(0, "TABLE");
+  dxf.Pair(2, "LAYER");
+  dxf.Pair(70, std::to_string(layers.size()));
+  for (const auto& [name, colour] : layers) {
+    dxf.Pair(0, "LAYER");
+    dxf.Pair(2, name);
+    dxf.Pair(70, "0");
+    dxf.Pair(62, std::to_string(colour));
+    dxf.Pair(6, "CONTINUOUS");
+  }
+  dxf.Pair(0, "ENDTAB");
+  dxf.Pair(0, "ENDSEC");
+}
+
 void WriteDxfLinks(DxfWriter& dxf, const LinkageExport& linkage) {
   for (const ExportedLink& link : linkage.links) {
     if (link.name.size() != 2) continue;
@@ -341,6 +375,7 @@ std::string FormatExportDxf(const LinkageExport& linkage) {
   const double size = std::max((high - low).norm(), 1e-12);
   DxfWriter dxf;
   WriteDxfHeader(dxf, low, high);
+  WriteDxfTables(dxf, linkage);
   dxf.Pair(0, "SECTION");
   dxf.Pair(2, "ENTITIES");
   WriteDxfLinks(dxf, linkage);
