@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <map>
@@ -183,7 +185,10 @@ void AddFourBarPart(const MotionOptions& motion, LinkageExport* out) {
                               FindJoint(out->joints, "C")->at, FindJoint(out->joints, "D")->at,
                               FindJoint(out->joints, "P")->at};
   std::vector<Eigen::Vector2d> points;
-  for (const ExportedTask& t : out->tasks) points.push_back(JointAt(t, "P"));
+  for (ExportedTask& t : out->tasks) {
+    t.curve_point = JointAt(t, "P");
+    points.push_back(t.curve_point);
+  }
   out->curve_point = "P";
   AddCurve(SampleFourBarMotion(linkage, points, motion), out);
 }
@@ -211,6 +216,7 @@ void AddWatt1Part(const Watt1Task& task, const MotionOptions& motion, LinkageExp
   }
   std::vector<Pose2> poses(task.poses.begin(),
                            task.poses.begin() + std::min(task.poses.size(), at_tasks.size()));
+  for (std::size_t k = 0; k < poses.size(); ++k) out->tasks[k].curve_point = poses[k].position;
   out->curve_point = "end_effector";
   AddCurve(SampleWatt1Motion(at_tasks, poses, motion), out);
 }

@@ -41,6 +41,8 @@ struct ExportedLink {
 struct ExportedTask {
   std::vector<NamedPoint> joints;  // the joints at this task, as configurations.csv has them
   double input_angle_deg = 0;      // the crank's direction (A→C) from the x axis, in (-180, 180]
+  // Where the curve point is at this task: the four-bar's P, the Watt I's task frame origin.
+  Eigen::Vector2d curve_point = Eigen::Vector2d::Zero();
 };
 
 // Watt I: where the task frame sits on link 5, in link 5's own frame (origin F, x axis from F

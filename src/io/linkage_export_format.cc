@@ -14,14 +14,8 @@ namespace {
 
 using nlohmann::json;
 
-// A JSON number that reads back to the same double (nlohmann writes 17 significant digits).
+// nlohmann writes the shortest text that reads back to the same double.
 json Point(const Eigen::Vector2d& p) { return json::array({p.x(), p.y()}); }
-
-json JointsJson(const std::vector<NamedPoint>& joints) {
-  json out = json::object();
-  for (const NamedPoint& joint : joints) out[joint.name] = Point(joint.at);
-  return out;
-}
 
 Error ParseError(const std::string& file, const std::string& message) {
   Error error;
@@ -54,8 +48,10 @@ std::string FormatExportJson(const LinkageExport& linkage) {
     json joints_at = json::array();
     for (const NamedPoint& joint : task.joints)
       joints_at.push_back({{joint.name, Point(joint.at)}});
-    tasks.push_back(
-        {{"task", k}, {"input_angle_deg", task.input_angle_deg}, {"joints", joints_at}});
+    tasks.push_back({{"task", k},
+                     {"input_angle_deg", task.input_angle_deg},
+                     {"curve_point", Point(task.curve_point)},
+                     {"joints", joints_at}});
   }
   out["tasks"] = tasks;
   if (linkage.frame_on_link5) {
@@ -100,8 +96,8 @@ LinkageExport FromJson(const json& in) {
     out.links.push_back({link.at("link").get<std::string>(), link.at("length").get<double>()});
   }
   for (const json& task : in.at("tasks")) {
-    out.tasks.push_back(
-        {ReadJointList(task.at("joints")), task.at("input_angle_deg").get<double>()});
+    out.tasks.push_back({ReadJointList(task.at("joints")), task.at("input_angle_deg").get<double>(),
+                         ReadPoint(task.at("curve_point"))});
   }
   if (in.contains("frame_on_link5")) {
     const json& frame = in.at("frame_on_link5");
@@ -167,6 +163,9 @@ std::string FormatExportCsv(const LinkageExport& linkage) {
     const std::string index = std::to_string(k);
     table.rows.push_back(Row("input_angle", linkage.input_link, index, "", "",
                              FormatNumber(linkage.tasks[k].input_angle_deg)));
+    table.rows.push_back(Row("task_point", linkage.curve_point, index,
+                             FormatNumber(linkage.tasks[k].curve_point.x()),
+                             FormatNumber(linkage.tasks[k].curve_point.y()), ""));
     AddPointRows(table, "task_joint", index, linkage.tasks[k].joints);
   }
   if (linkage.frame_on_link5) {
@@ -211,9 +210,11 @@ bool ApplyCsvRow(const std::vector<std::string>& row, LinkageExport* out) {
     out->joints.push_back({name, {*x, *y}});
   } else if (record == "link" && value) {
     out->links.push_back({name, *value});
-  } else if ((record == "input_angle" || record == "task_joint") && index) {
+  } else if ((record == "input_angle" || record == "task_joint" || record == "task_point") &&
+             index) {
     if (out->tasks.size() <= k) out->tasks.resize(k + 1);
     if (record == "input_angle" && value) out->tasks[k].input_angle_deg = *value;
+    if (record == "task_point" && x && y) out->tasks[k].curve_point = {*x, *y};
     if (record == "task_joint" && x && y) out->tasks[k].joints.push_back({name, {*x, *y}});
   } else if (record == "frame_on_link5" && x && y && value) {
     out->frame_on_link5 = FrameOffset{{*x, *y}, *value};
@@ -391,14 +392,9 @@ std::string FormatExportDxf(const LinkageExport& linkage) {
     dxf.Number(40, 0.03 * size);
     dxf.Pair(1, joint.name);
   }
-  for (std::size_t k = 0; k < linkage.tasks.size(); ++k) {
-    const NamedPoint* path = nullptr;
-    for (const NamedPoint& j : linkage.tasks[k].joints) {
-      if (j.name == "P") path = &j;
-    }
-    if (path == nullptr) continue;
+  for (const ExportedTask& task : linkage.tasks) {
     dxf.Entity("POINT", "TASK_POINTS");
-    dxf.At(path->at);
+    dxf.At(task.curve_point);
   }
   WriteDxfCurve(dxf, linkage);
   dxf.Pair(0, "ENDSEC");

@@ -75,6 +75,7 @@ void ExpectSame(const LinkageExport& a, const LinkageExport& b) {
   ASSERT_EQ(a.tasks.size(), b.tasks.size());
   for (std::size_t k = 0; k < a.tasks.size(); ++k) {
     EXPECT_EQ(a.tasks[k].input_angle_deg, b.tasks[k].input_angle_deg);
+    EXPECT_EQ(a.tasks[k].curve_point, b.tasks[k].curve_point);
     ASSERT_EQ(a.tasks[k].joints.size(), b.tasks[k].joints.size());
     for (std::size_t j = 0; j < a.tasks[k].joints.size(); ++j) {
       EXPECT_EQ(a.tasks[k].joints[j].at, b.tasks[k].joints[j].at);
@@ -108,6 +109,7 @@ TEST_F(LinkageExportTest, ReadsTheCandidate) {
   EXPECT_NEAR(linkage.tasks[1].input_angle_deg,
               std::atan2(13.70120042011839, -6.105498099888951) * 180 / M_PI, 1e-12);
   EXPECT_FALSE(linkage.frame_on_link5.has_value());
+  EXPECT_EQ(linkage.tasks[1].curve_point, Eigen::Vector2d(-4.150516546787673, 41.03356305357971));
 }
 
 TEST_F(LinkageExportTest, TheCouplerCurvePassesThroughTheTasks) {
