@@ -134,7 +134,7 @@ CsvTable ExpectConsistentOutputs(const fs::path& out, const std::vector<Eigen::V
             "len_CP,len_DP,len_AB,longest_link,link_ratio,size_ratio,input_link,grashof,"
             "circuit_defect,branch_defect,order_defect,transmission_min_deg,"
             "transmission_max_deg,grashof_other_input,defects_other_input,task_error,"
-            "refine_status,refine_residual");
+            "refine_status,refine_residual,certified");
   const CsvTable& table = *linkages;
   int defect_free = 0;
   for (std::size_t r = 0; r < table.rows.size(); ++r) {
@@ -453,7 +453,7 @@ TEST(FourBarCommand, FitsEightNoisyPointsAndRecoversTheMovingPivots) {
   ASSERT_TRUE(linkages.has_value());
   const std::string header = JoinedHeader(*linkages);
   EXPECT_EQ(header.substr(header.find(",refine_residual")),
-            ",refine_residual,P_x,P_y,fit_rms_error,fit_max_error");
+            ",refine_residual,certified,P_x,P_y,fit_rms_error,fit_max_error");
   const CsvTable& table = *linkages;
   ASSERT_GE(table.rows.size(), 1u);
   EXPECT_EQ(summary["linkages"], table.rows.size());

@@ -1,5 +1,6 @@
 // The synth executable: parses the command line and dispatches to a subcommand.
 #include "src/cli/commands.h"
+#include "src/cli/help_format.h"
 #include "src/cli/run_support.h"
 
 #include <CLI/CLI.hpp>
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
       "solution count"};
   app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
   app.require_subcommand(1);
+  synth::cli::ConfigureHelp(app);
   std::vector<synth::cli::Command> commands = {
       synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
       synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app)};
@@ -25,6 +27,8 @@ int main(int argc, char** argv) {
   commands.push_back(synth::cli::RegisterCertify(app));
   commands.push_back(synth::cli::RegisterDraw(app));
   commands.push_back(synth::cli::RegisterRank(app));
+  commands.push_back(synth::cli::RegisterExport(app));
+  synth::cli::AddHelpExamples(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

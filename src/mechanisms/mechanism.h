@@ -19,7 +19,9 @@
 
 #include <atomic>
 #include <functional>
+#include <initializer_list>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -46,6 +48,13 @@ struct MechanismFamily {
 struct CandidateOptions {
   // Set (by Ctrl-C) to stop early; the result then says `interrupted`.
   const std::atomic<bool>* interrupt = nullptr;
+  // With Krawczyk certificates: the indices (SolutionSet::point) of the points they did not
+  // certify, for linkages.csv's `certified` column; nullopt when no certificate ran.
+  std::optional<std::vector<int>> uncertified_points;
+
+  // linkages.csv's `certified` for a candidate from these points: "true", "false" (one of
+  // them is uncertified) or "" (no certificate ran).
+  std::string CertifiedColumn(std::initializer_list<int> points) const;
 };
 
 // One output table of a run directory.

@@ -2,6 +2,7 @@
 // folder.
 #include "src/mechanisms/mechanism.h"
 
+#include <algorithm>
 #include <array>
 
 namespace synth {
@@ -17,6 +18,17 @@ std::span<const Mechanism* const> Mechanisms() {
       &BurmesterMechanism(),
   });
   return kMechanisms;
+}
+
+std::string CandidateOptions::CertifiedColumn(std::initializer_list<int> points) const {
+  if (!uncertified_points) return "";
+  for (int point : points) {
+    if (std::find(uncertified_points->begin(), uncertified_points->end(), point) !=
+        uncertified_points->end()) {
+      return "false";
+    }
+  }
+  return "true";
 }
 
 const Mechanism* FindMechanism(std::string_view name) {
