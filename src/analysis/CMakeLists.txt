@@ -1,2 +1,3 @@
-synth_add_library(NAME analysis SRCS linkage_analysis.cc DEPS synth_mechanisms)
-synth_add_test(NAME linkage_analysis_test SRCS linkage_analysis_test.cc DEPS synth_analysis)
+synth_add_library(NAME analysis SRCS linkage_analysis.cc motion.cc DEPS synth_mechanisms)
+synth_add_test(NAME linkage_analysis_test SRCS linkage_analysis_test.cc motion_test.cc
+  DEPS synth_analysis)

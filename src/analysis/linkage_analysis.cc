@@ -553,6 +553,19 @@ TransmissionAngleRange FindTransmissionAngleRange(const MadeUpFourBar& linkage,
   return range;
 }
 
+FourBarPose AssembleFourBar(const MadeUpFourBar& linkage, double crank_angle, int assembly_sign,
+                            const LinkageAnalysisOptions& options) {
+  const Model m = MakeModel(linkage, options, "AssembleFourBar");
+  const int sigma = assembly_sign >= 0 ? 1 : -1;
+  FourBarPose pose = LocatedPose(m, crank_angle, sigma, Eigen::Vector2d::Zero());
+  pose.residual = 0.0;
+  return pose;
+}
+
+int AssemblySignOf(const MadeUpFourBar& linkage) {
+  return Cross(linkage.D0 - linkage.C0, linkage.B - linkage.C0) >= 0 ? 1 : -1;
+}
+
 std::vector<FourBarPose> SolveFourBarPoses(const MadeUpFourBar& linkage,
                                            const std::vector<Eigen::Vector2d>& tasks,
                                            const LinkageAnalysisOptions& options) {

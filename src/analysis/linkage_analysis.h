@@ -138,6 +138,15 @@ struct FourBarPose {
   double residual = 0;     // |P − task point|
 };
 
+// The assembly at crank angle t (from configuration 0) with assembly sign σ (±1, as in
+// FourBarPose), with its circuit and branch; a t outside the motion is moved to the nearest
+// feasible crank angle first. residual is 0. Aborts as DescribeCrankMotion does.
+FourBarPose AssembleFourBar(const MadeUpFourBar& linkage, double crank_angle, int assembly_sign,
+                            const LinkageAnalysisOptions& options = {});
+
+// The assembly sign of configuration 0 (+1 when C, D, B are collinear there).
+int AssemblySignOf(const MadeUpFourBar& linkage);
+
 // For each task point, the assembly whose coupler point is nearest to it: exact inverse
 // kinematics (C on the circles |C − A| = a and |C − T| = |P0 − C0|, both signs) and a sampled
 // search over the whole motion refined by golden-section search; every candidate is

@@ -1,6 +1,7 @@
 // synth watt1 TASKS.yaml: every Watt I six-bar whose end-effector link passes through the task
 // poses (6 poses with both ground pivots given, 7 with one, 8 with none).
 #include "src/analysis/linkage_analysis.h"
+#include "src/analysis/motion.h"
 #include "src/cli/commands.h"
 #include "src/cli/mechanism_run.h"
 #include "src/cli/run_support.h"
@@ -59,28 +60,6 @@ struct Watt1Candidate {
   double task_error = 0;                        // largest loop-closure residual over the poses
 };
 
-// The joints at every pose (world frame) from the joints at pose 1 and the link rotations.
-std::vector<std::array<Eigen::Vector2d, kWatt1NumJoints>> JointsAtPoses(
-    const Watt1RefineResult& r) {
-  std::vector<std::array<Eigen::Vector2d, kWatt1NumJoints>> poses;
-  const auto& j = r.joints;
-  auto turn = [](const Eigen::Vector2d& origin, double angle, const Eigen::Vector2d& point) {
-    const Eigen::Vector2d d = point - origin;
-    const double c = std::cos(angle), s = std::sin(angle);
-    return Eigen::Vector2d(origin.x() + c * d.x() - s * d.y(), origin.y() + s * d.x() + c * d.y());
-  };
-  for (const Watt1Rotations& t : r.rotations) {
-    std::array<Eigen::Vector2d, kWatt1NumJoints> at = j;
-    at[kJointC] = turn(j[kJointA], t[0], j[kJointC]);
-    at[kJointE] = turn(j[kJointA], t[0], j[kJointE]);
-    at[kJointD] = turn(j[kJointB], t[1], j[kJointD]);
-    at[kJointF] = at[kJointC] + (turn(j[kJointC], t[2], j[kJointF]) - j[kJointC]);
-    at[kJointG] = at[kJointE] + (turn(j[kJointE], t[3], j[kJointG]) - j[kJointE]);
-    poses.push_back(at);
-  }
-  return poses;
-}
-
 double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
 // linkages.csv (one row per real, non-degenerate solution: the Ω-cognates of a six-bar, which
@@ -124,7 +103,9 @@ MechanismFinish FinishFor(const Watt1Task& task) {
         }
         candidate.transmission = FindTransmissionAngleRange(loop);
         std::vector<Eigen::Vector2d> f_points;
-        for (const auto& at : JointsAtPoses(candidate.refined)) f_points.push_back(at[kJointF]);
+        for (const auto& at :
+             Watt1JointsAtRotations(candidate.refined.joints, candidate.refined.rotations))
+          f_points.push_back(at[kJointF]);
         candidate.defects = FindFourBarDefects(loop, f_points);
         candidate.task_error = candidate.refined.summary.max_residual;
         kept.push_back(std::move(candidate));
@@ -187,7 +168,7 @@ MechanismFinish FinishFor(const Watt1Task& task) {
         row.push_back(cognate ? FormatNumber((*cognate)[kJointB].y()) : "");
       }
       table.rows.push_back(std::move(row));
-      const auto poses = JointsAtPoses(c.refined);
+      const auto poses = Watt1JointsAtRotations(c.refined.joints, c.refined.rotations);
       for (std::size_t t = 0; t < poses.size(); ++t) {
         std::vector<std::string> line = {std::to_string(k), std::to_string(t)};
         for (const Eigen::Vector2d& joint : poses[t]) {
