@@ -37,6 +37,7 @@ constexpr const char* kGroundColor = "#555555";
 constexpr const char* kLegendLinkColor = "#444444";
 constexpr const char* kMarkerColor = "#c2185b";
 constexpr const char* kCurveColor = "#4a90c2";
+constexpr const char* kOtherCurveColor = "#8a8a8a";
 constexpr const char* kFrameXColor = "#d62728";
 constexpr const char* kFrameYColor = "#2ca02c";
 
@@ -84,7 +85,7 @@ constexpr double kLegendSample = 1.6;  // sample length, in units of the base fo
 // Width of text estimated at 0.55 em per character.
 constexpr double kCharWidth = 0.55;
 
-enum class LegendSample { kOpaqueBar, kFadedBar, kTaskPoint, kTaskFrame, kCurve };
+enum class LegendSample { kOpaqueBar, kFadedBar, kTaskPoint, kTaskFrame, kCurve, kOtherCurve };
 struct LegendItem {
   LegendSample sample;
   std::string text;
@@ -110,6 +111,11 @@ std::vector<LegendItem> LegendItems(const LinkageDrawing& drawing, bool animated
     items.push_back(
         {LegendSample::kCurve, drawing.curve_label.empty() ? "curve" : drawing.curve_label});
   }
+  if (!drawing.other_curves.empty()) {
+    items.push_back({LegendSample::kOtherCurve, drawing.other_curve_label.empty()
+                                                    ? "other circuit"
+                                                    : drawing.other_curve_label});
+  }
   return items;
 }
 
@@ -130,7 +136,12 @@ double LegendWidth(const LinkageDrawing& drawing, bool animated, double font) {
 // Geometry and formatting shared by the static and the animated picture.
 class Canvas {
  public:
-  explicit Canvas(const LinkageDrawing& drawing) : drawing_(drawing) { Fit(); }
+  explicit Canvas(const LinkageDrawing& drawing) : drawing_(drawing) { Fit(drawing); }
+  // Draws `drawing` in the view fitted to `fit_to` (the animation's frames in the view of the
+  // whole drawing).
+  Canvas(const LinkageDrawing& drawing, const LinkageDrawing& fit_to) : drawing_(drawing) {
+    Fit(fit_to);
+  }
 
   double S() const { return scale_; }
   double Font() const { return kFontSize * scale_; }
@@ -255,23 +266,60 @@ class Canvas {
     return {frame_min_.x(), frame_min_.y() - 0.4 * Font() - 4.0 * Font()};
   }
 
+  // Whether the view was fitted to the tasks and cuts parts of the linkage off.
+  bool Clipped() const { return clipped_; }
+  bool Inside(const Eigen::Vector2d& p) const {
+    return p.x() >= frame_min_.x() && p.x() <= frame_max_.x() && p.y() >= frame_min_.y() &&
+           p.y() <= frame_max_.y();
+  }
+  std::string ClipId() const { return drawing_.id + "-clip"; }
+
  private:
-  void Fit() {
-    Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d high = -low;
+  // The box of everything drawn, cut down to the tasks' neighbourhood when it is much larger
+  // (LinkageDrawing::max_zoom_out).
+  void DataBox(const LinkageDrawing& fit, Eigen::Vector2d* low, Eigen::Vector2d* high) {
+    const double inf = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d task_low = Eigen::Vector2d::Constant(inf), task_high = -task_low;
+    auto add = [](const Eigen::Vector2d& p, Eigen::Vector2d* lo, Eigen::Vector2d* hi) {
+      if (!Finite(p)) return;
+      *lo = lo->cwiseMin(p);
+      *hi = hi->cwiseMax(p);
+    };
+    for (const Eigen::Vector2d& p : fit.task_points) add(p, &task_low, &task_high);
+    for (const TaskFrame& frame : fit.task_frames) add(frame.position, &task_low, &task_high);
+    *low = task_low;
+    *high = task_high;
+    for (const auto* list :
+         {&fit.joints_per_task, &fit.curves, &fit.other_curves, &fit.motion_frames}) {
+      for (const auto& points : *list) {
+        for (const Eigen::Vector2d& p : points) add(p, low, high);
+      }
+    }
+    const double task_extent =
+        task_low.x() <= task_high.x() ? (task_high - task_low).maxCoeff() : 0;
+    const double extent = low->x() <= high->x() ? (*high - *low).maxCoeff() : 0.0;
+    const double zoom = fit.max_zoom_out;
+    if (!(zoom >= 1.0) || !(task_extent > 0.0) || !(extent > zoom * task_extent)) return;
+    // Keep a window `zoom` task extents wide, reaching from the tasks towards the linkage.
+    const Eigen::Vector2d room = Eigen::Vector2d::Constant((zoom - 1.0) * task_extent);
+    const Eigen::Vector2d center = 0.5 * (task_low + task_high);
+    const Eigen::Vector2d data_center = 0.5 * (*low + *high);
+    for (int axis = 0; axis < 2; ++axis) {
+      const double toward = data_center[axis] >= center[axis] ? 0.75 : 0.25;
+      (*low)[axis] = std::max((*low)[axis], task_low[axis] - (1.0 - toward) * room[axis]);
+      (*high)[axis] = std::min((*high)[axis], task_high[axis] + toward * room[axis]);
+    }
+    clipped_ = true;
+  }
+
+  void Fit(const LinkageDrawing& fit) {
+    Eigen::Vector2d low, high;
+    DataBox(fit, &low, &high);
     auto add = [&low, &high](const Eigen::Vector2d& p) {
       if (!Finite(p)) return;
       low = low.cwiseMin(p);
       high = high.cwiseMax(p);
     };
-    for (const auto& joints : drawing_.joints_per_task) {
-      for (const Eigen::Vector2d& p : joints) add(p);
-    }
-    for (const Eigen::Vector2d& p : drawing_.task_points) add(p);
-    for (const auto& curve : drawing_.curves) {
-      for (const Eigen::Vector2d& p : curve) add(p);
-    }
-    for (const TaskFrame& frame : drawing_.task_frames) add(frame.position);
     if (!(low.x() <= high.x())) {  // nothing to draw
       low = Eigen::Vector2d(-0.5, -0.5);
       high = Eigen::Vector2d(0.5, 0.5);
@@ -281,7 +329,7 @@ class Canvas {
       scale_ = std::max(1.0, 0.1 * low.cwiseAbs().maxCoeff());
     }
     // Frame arrows reach out from their positions.
-    for (const TaskFrame& frame : drawing_.task_frames) {
+    for (const TaskFrame& frame : fit.task_frames) {
       if (!Finite(frame.position) || !std::isfinite(frame.angle)) continue;
       const double length = kFrameArrow * scale_;
       add(frame.position + length * Eigen::Vector2d(std::cos(frame.angle), std::sin(frame.angle)));
@@ -307,11 +355,10 @@ class Canvas {
     }
     y_label_width_ = kCharWidth * 0.8 * font * static_cast<double>(chars);
 
-    const double top = (drawing_.title.empty() ? 1.0 : 2.6) * font;
+    const double top = (fit.title.empty() ? 1.0 : 2.6) * font;
     const double left = 0.4 * font + y_label_width_ + 2.0 * font;
-    const double bottom = 5.4 * font;
-    const double legend =
-        std::max(LegendWidth(drawing_, false, font), LegendWidth(drawing_, true, font));
+    const double bottom = (5.4 + 1.1 * static_cast<double>(fit.notes.size())) * font;
+    const double legend = std::max(LegendWidth(fit, false, font), LegendWidth(fit, true, font));
     const double right = std::max(1.0 * font, legend - (frame_max_.x() - frame_min_.x()));
     // View box in user units: x as in the world, y negated.
     view_min_ = Eigen::Vector2d(frame_min_.x() - left, -frame_max_.y() - top);
@@ -320,6 +367,7 @@ class Canvas {
 
   const LinkageDrawing& drawing_;
   double scale_ = 1.0;
+  bool clipped_ = false;
   int decimals_ = 2;
   double y_label_width_ = 0.0;
   Eigen::Vector2d frame_min_, frame_max_;  // world coordinates
@@ -428,22 +476,90 @@ std::string GroundSymbol(const Canvas& canvas, const Eigen::Vector2d& p) {
   return out;
 }
 
+std::string PolylinePoints(const Canvas& canvas, const std::vector<Eigen::Vector2d>& curve) {
+  std::string points;
+  for (const Eigen::Vector2d& p : curve) {
+    if (!Finite(p)) continue;
+    if (!points.empty()) points += " ";
+    points += canvas.Point(p);
+  }
+  return points;
+}
+
+// The curves, then the other circuit's dashed, each of those labelled at its rightmost point
+// inside the view.
 std::string Curves(const Canvas& canvas, const LinkageDrawing& drawing) {
   std::string out;
+  const std::string width = canvas.Len(kCurveWidth * canvas.S());
   for (const auto& curve : drawing.curves) {
-    std::string points;
-    for (const Eigen::Vector2d& p : curve) {
-      if (!Finite(p)) continue;
-      if (!points.empty()) points += " ";
-      points += canvas.Point(p);
-    }
+    const std::string points = PolylinePoints(canvas, curve);
     if (points.empty()) continue;
     out += "<polyline class=\"curve\" points=\"" + points + "\" fill=\"none\" stroke=\"" +
-           kCurveColor + "\" stroke-width=\"" + canvas.Len(kCurveWidth * canvas.S()) +
-           "\" stroke-linejoin=\"round\"/>\n";
+           kCurveColor + "\" stroke-width=\"" + width + "\" stroke-linejoin=\"round\"/>\n";
+  }
+  const std::string dash = canvas.Len(0.02 * canvas.S()) + "," + canvas.Len(0.012 * canvas.S());
+  for (const auto& curve : drawing.other_curves) {
+    const std::string points = PolylinePoints(canvas, curve);
+    if (points.empty()) continue;
+    out += "<polyline class=\"curve other-circuit\" points=\"" + points +
+           "\" fill=\"none\" stroke=\"" + kOtherCurveColor + "\" stroke-width=\"" + width +
+           "\" stroke-dasharray=\"" + dash + "\" stroke-linejoin=\"round\"/>\n";
+    const Eigen::Vector2d* right = nullptr;
+    for (const Eigen::Vector2d& p : curve) {
+      if (Finite(p) && canvas.Inside(p) && (right == nullptr || p.x() > right->x())) right = &p;
+    }
+    if (right != nullptr) {
+      out += canvas.Text(right->x() + 0.3 * canvas.Font(), right->y(), 0.7 * canvas.Font(),
+                         "class=\"curve-label\" fill=\"" + std::string(kOtherCurveColor) + "\"",
+                         drawing.other_curve_label);
+    }
   }
   return out;
 }
+
+// Arrows at the frame's edge towards the joints of task 1 that lie outside a clipped view.
+std::string OffCanvasMarks(const Canvas& canvas, const LinkageDrawing& drawing) {
+  if (!canvas.Clipped()) return "";
+  std::string out;
+  const Eigen::Vector2d lo = canvas.FrameMin(), hi = canvas.FrameMax();
+  const Eigen::Vector2d center = 0.5 * (lo + hi);
+  const double size = 0.6 * canvas.Font();
+  for (int j = 0; j < static_cast<int>(drawing.joint_names.size()); ++j) {
+    const Eigen::Vector2d* p = canvas.Joint(0, j);
+    if (p == nullptr || canvas.Inside(*p)) continue;
+    const Eigen::Vector2d direction = (*p - center).normalized();
+    // Where the ray from the center towards the joint leaves the frame, pulled in a little.
+    double reach = std::numeric_limits<double>::infinity();
+    for (int axis = 0; axis < 2; ++axis) {
+      if (std::abs(direction[axis]) > 1e-12) {
+        const double edge = direction[axis] > 0 ? hi[axis] : lo[axis];
+        reach = std::min(reach, (edge - center[axis]) / direction[axis]);
+      }
+    }
+    const Eigen::Vector2d tip = center + (reach - 0.3 * size) * direction;
+    const Eigen::Vector2d normal(-direction.y(), direction.x());
+    const Eigen::Vector2d back = tip - 1.6 * size * direction;
+    out += "<g class=\"off-canvas\">\n<polygon points=\"" + canvas.Point(tip) + " " +
+           canvas.Point(back + 0.6 * size * normal) + " " +
+           canvas.Point(back - 0.6 * size * normal) + "\" fill=\"#444444\"/>\n";
+    const Eigen::Vector2d at = back - 1.2 * size * direction - Eigen::Vector2d(0, 0.3 * size);
+    out += canvas.Text(at.x(), at.y(), 0.7 * canvas.Font(),
+                       "text-anchor=\"middle\" fill=\"#444444\"", drawing.joint_names[j]) +
+           "</g>\n";
+  }
+  return out;
+}
+
+// Opens the group clipped to the plot frame (an empty string when nothing is clipped).
+std::string BeginClip(const Canvas& canvas) {
+  if (!canvas.Clipped()) return "";
+  const Eigen::Vector2d lo = canvas.FrameMin(), hi = canvas.FrameMax();
+  return "<clipPath id=\"" + EscapeXml(canvas.ClipId()) + "\"><rect x=\"" + canvas.X(lo.x()) +
+         "\" y=\"" + canvas.Y(hi.y()) + "\" width=\"" + canvas.Len(hi.x() - lo.x()) +
+         "\" height=\"" + canvas.Len(hi.y() - lo.y()) + "\"/></clipPath>\n<g clip-path=\"url(#" +
+         EscapeXml(canvas.ClipId()) + ")\">\n";
+}
+std::string EndClip(const Canvas& canvas) { return canvas.Clipped() ? "</g>\n" : ""; }
 
 std::string Arrow(const Canvas& canvas, const Eigen::Vector2d& from, double angle,
                   const char* color) {
@@ -565,10 +681,19 @@ std::string Legend(const Canvas& canvas, const LinkageDrawing& drawing, bool ani
       case LegendSample::kCurve:
         out += line(kCurveColor, kCurveWidth, 1.0);
         break;
+      case LegendSample::kOtherCurve:
+        out += line(kOtherCurveColor, kCurveWidth, 1.0);
+        out.insert(out.size() - 3, " stroke-dasharray=\"" + canvas.Len(0.6 * font) + "," +
+                                       canvas.Len(0.35 * font) + "\"");
+        break;
     }
     out += canvas.Text(x + (kLegendSample + 0.3) * font, origin.y(), kLegendFont * font, "",
                        item.text);
     x += LegendItemWidth(item, font);
+  }
+  for (std::size_t k = 0; k < drawing.notes.size(); ++k) {
+    out += canvas.Text(origin.x(), origin.y() - 1.1 * font * static_cast<double>(k + 1),
+                       kLegendFont * font, "class=\"note\" fill=\"#333333\"", drawing.notes[k]);
   }
   out += "</g>\n";
   return out;
@@ -595,20 +720,20 @@ std::string Configuration(const Canvas& canvas, const LinkageDrawing& drawing, s
 // Values of one animated attribute: value(t) for each task, joined by ';'.
 template <typename ValueOf>
 std::string Animate(const char* attribute, std::size_t tasks, const std::string& duration,
-                    ValueOf value_of) {
+                    ValueOf value_of, const char* calc_mode = "discrete") {
   std::string values;
   for (std::size_t t = 0; t < tasks; ++t) {
     if (t > 0) values += ";";
     values += value_of(t);
   }
   return "<animate attributeName=\"" + std::string(attribute) + "\" values=\"" + values +
-         "\" dur=\"" + duration + "\" calcMode=\"discrete\" repeatCount=\"indefinite\"/>";
+         "\" dur=\"" + duration + "\" calcMode=\"" + calc_mode + "\" repeatCount=\"indefinite\"/>";
 }
 
 // The first task drawn, with <animate> children stepping through the tasks. Only links and
 // joints that exist at every task move; the others are left out.
 std::string AnimatedConfiguration(const Canvas& canvas, const LinkageDrawing& drawing,
-                                  const std::string& duration) {
+                                  const std::string& duration, const char* calc_mode = "discrete") {
   const std::size_t tasks = drawing.joints_per_task.size();
   auto everywhere = [&](const std::vector<int>& link) {
     for (std::size_t t = 0; t < tasks; ++t) {
@@ -628,19 +753,22 @@ std::string AnimatedConfiguration(const Canvas& canvas, const LinkageDrawing& dr
       for (std::size_t a = 0; a < attributes.size(); ++a) {
         const int j = link[a / 2];
         const bool is_x = a % 2 == 0;
-        element += Animate(attributes[a], tasks, duration,
-                           [&](std::size_t t) {
-                             const Eigen::Vector2d& p = *canvas.Joint(t, j);
-                             return is_x ? canvas.X(p.x()) : canvas.Y(p.y());
-                           }) +
+        element += Animate(
+                       attributes[a], tasks, duration,
+                       [&](std::size_t t) {
+                         const Eigen::Vector2d& p = *canvas.Joint(t, j);
+                         return is_x ? canvas.X(p.x()) : canvas.Y(p.y());
+                       },
+                       calc_mode) +
                    "\n";
       }
       out += element + "</line>\n";
     } else {
       out += "<polygon points=\"" + PolygonPoints(canvas, 0, link) + "\" " +
              LinkAttributes(canvas, drawing, i, false) + ">\n" +
-             Animate("points", tasks, duration,
-                     [&](std::size_t t) { return PolygonPoints(canvas, t, link); }) +
+             Animate(
+                 "points", tasks, duration,
+                 [&](std::size_t t) { return PolygonPoints(canvas, t, link); }, calc_mode) +
              "\n</polygon>\n";
     }
   }
@@ -655,21 +783,25 @@ std::string AnimatedConfiguration(const Canvas& canvas, const LinkageDrawing& dr
     std::string element = JointCircle(canvas, *canvas.Joint(0, j));
     element.resize(element.size() - 3);
     out += element + ">\n" +
-           Animate("cx", tasks, duration,
-                   [&](std::size_t t) { return canvas.X(canvas.Joint(t, j)->x()); }) +
+           Animate(
+               "cx", tasks, duration,
+               [&](std::size_t t) { return canvas.X(canvas.Joint(t, j)->x()); }, calc_mode) +
            "\n" +
-           Animate("cy", tasks, duration,
-                   [&](std::size_t t) { return canvas.Y(canvas.Joint(t, j)->y()); }) +
+           Animate(
+               "cy", tasks, duration,
+               [&](std::size_t t) { return canvas.Y(canvas.Joint(t, j)->y()); }, calc_mode) +
            "\n</circle>\n";
   }
   for (int j : moving) {
     const std::string animation =
         Animate(
             "x", tasks, duration,
-            [&](std::size_t t) { return canvas.TextX(LabelPosition(canvas, drawing, t, j).x()); }) +
-        Animate("y", tasks, duration, [&](std::size_t t) {
-          return canvas.TextY(LabelPosition(canvas, drawing, t, j).y());
-        });
+            [&](std::size_t t) { return canvas.TextX(LabelPosition(canvas, drawing, t, j).x()); },
+            calc_mode) +
+        Animate(
+            "y", tasks, duration,
+            [&](std::size_t t) { return canvas.TextY(LabelPosition(canvas, drawing, t, j).y()); },
+            calc_mode);
     out += JointLabel(canvas, drawing, 0, j, animation);
   }
   out += "</g>\n";
@@ -711,6 +843,64 @@ std::string CurrentTask(const Canvas& canvas, const LinkageDrawing& drawing,
                        Animate("opacity", tasks, duration,
                                [k](std::size_t t) { return std::string(t == k ? "1" : "0"); }));
   }
+  return out;
+}
+
+// Per task, a ring around its marker shown while the frames within two of its frame are (the
+// values line up with the frames of the linear animation: value k lasts from frame k to k + 1).
+std::string PassedTasks(const Canvas& canvas, const LinkageDrawing& drawing,
+                        const std::string& duration) {
+  const int frames = static_cast<int>(drawing.motion_frames.size());
+  std::string out;
+  for (std::size_t t = 0; t < drawing.motion_task_frames.size(); ++t) {
+    Eigen::Vector2d marker;
+    if (t < drawing.task_points.size()) {
+      marker = drawing.task_points[t];
+    } else if (t < drawing.task_frames.size()) {
+      marker = drawing.task_frames[t].position;
+    } else {
+      continue;
+    }
+    const int at = drawing.motion_task_frames[t];
+    auto near = [at, frames](std::size_t k) {
+      const int gap = std::abs(static_cast<int>(k) - at);
+      return std::min(gap, frames - gap) <= 2;
+    };
+    out += "<circle class=\"task-passed\" data-task=\"" + std::to_string(t + 1) + "\" cx=\"" +
+           canvas.X(marker.x()) + "\" cy=\"" + canvas.Y(marker.y()) + "\" r=\"" +
+           canvas.Len(1.8 * kMarkerRadius * canvas.S()) + "\" fill=\"" + kMarkerColor +
+           "\" fill-opacity=\"0.35\" stroke=\"" + kMarkerColor + "\" stroke-width=\"" +
+           canvas.Len(0.006 * canvas.S()) + "\" opacity=\"" + (near(0) ? "1" : "0") + "\">\n" +
+           Animate("opacity", static_cast<std::size_t>(frames), duration,
+                   [&](std::size_t k) { return std::string(near(k) ? "1" : "0"); }) +
+           "\n</circle>\n";
+  }
+  return out;
+}
+
+// The animation through motion_frames (see the header).
+std::string RenderMotionSvg(const LinkageDrawing& drawing) {
+  const Canvas canvas(drawing);
+  LinkageDrawing moving = drawing;
+  moving.joints_per_task = drawing.motion_frames;
+  moving.joints_per_task.push_back(drawing.motion_frames.front());  // loop back smoothly
+  const Canvas motion_canvas(moving, drawing);
+  const double seconds = drawing.seconds_per_cycle > 0.0 && std::isfinite(drawing.seconds_per_cycle)
+                             ? drawing.seconds_per_cycle
+                             : 6.0;
+  const std::string duration = Fixed(seconds, 3) + "s";
+  std::string out = canvas.Header();
+  out += canvas.Axes();
+  out += BeginClip(canvas);
+  out += Curves(canvas, drawing);
+  out += GroundSymbols(canvas, drawing);
+  out += Markers(canvas, drawing);
+  out += PassedTasks(canvas, drawing, duration);
+  out += AnimatedConfiguration(motion_canvas, moving, duration, "linear");
+  out += EndClip(canvas);
+  out += OffCanvasMarks(canvas, drawing);
+  out += Legend(canvas, drawing, /*animated=*/true);
+  out += "</svg>\n";
   return out;
 }
 
@@ -774,6 +964,36 @@ bool LinkageDrawing::Validate(std::string* why) const {
   if (!(seconds_per_task > 0.0) || !std::isfinite(seconds_per_task)) {
     return fail("seconds_per_task: must be a positive number of seconds");
   }
+  return ValidateMotion(why);
+}
+
+bool LinkageDrawing::ValidateMotion(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    if (why != nullptr) *why = message;
+    return false;
+  };
+  for (std::size_t f = 0; f < motion_frames.size(); ++f) {
+    if (motion_frames[f].size() != joint_names.size()) {
+      return fail("motion_frames[" + std::to_string(f) +
+                  "]: " + std::to_string(motion_frames[f].size()) + " joints, expected " +
+                  std::to_string(joint_names.size()));
+    }
+    for (const Eigen::Vector2d& p : motion_frames[f]) {
+      if (!Finite(p)) return fail("motion_frames[" + std::to_string(f) + "]: not a finite point");
+    }
+  }
+  if (!motion_task_frames.empty() && motion_task_frames.size() != joints_per_task.size()) {
+    return fail("motion_task_frames: " + std::to_string(motion_task_frames.size()) +
+                " frames for " + std::to_string(joints_per_task.size()) + " tasks");
+  }
+  for (int f : motion_task_frames) {
+    if (f < 0 || f >= static_cast<int>(motion_frames.size())) {
+      return fail("motion_task_frames: frame " + std::to_string(f) + " is not in motion_frames");
+    }
+  }
+  if (!(seconds_per_cycle > 0.0) || !std::isfinite(seconds_per_cycle)) {
+    return fail("seconds_per_cycle: must be a positive number of seconds");
+  }
   return true;
 }
 
@@ -781,6 +1001,7 @@ std::string RenderLinkageSvg(const LinkageDrawing& drawing) {
   const Canvas canvas(drawing);
   std::string out = canvas.Header();
   out += canvas.Axes();
+  out += BeginClip(canvas);
   out += Curves(canvas, drawing);
   out += GroundSymbols(canvas, drawing);
   // Tasks 2..N faded under task 1.
@@ -793,12 +1014,18 @@ std::string RenderLinkageSvg(const LinkageDrawing& drawing) {
     out += "<g class=\"task-pose\" data-task=\"1\">\n" + Configuration(canvas, drawing, 0, true) +
            "</g>\n";
   }
+  out += EndClip(canvas);
+  out += OffCanvasMarks(canvas, drawing);
   out += Legend(canvas, drawing, /*animated=*/false);
   out += "</svg>\n";
   return out;
 }
 
 std::string RenderLinkageAnimationSvg(const LinkageDrawing& drawing) {
+  if (!drawing.motion_frames.empty() &&
+      drawing.motion_frames.front().size() == drawing.joint_names.size()) {
+    return RenderMotionSvg(drawing);
+  }
   const Canvas canvas(drawing);
   const std::size_t tasks = drawing.joints_per_task.size();
   const double seconds = drawing.seconds_per_task > 0.0 && std::isfinite(drawing.seconds_per_task)
@@ -811,10 +1038,13 @@ std::string RenderLinkageAnimationSvg(const LinkageDrawing& drawing) {
   out += Curves(canvas, drawing);
   out += GroundSymbols(canvas, drawing);
   out += Markers(canvas, drawing);
+  out += BeginClip(canvas);
   if (tasks > 0) {
     out += CurrentTask(canvas, drawing, duration);
     out += AnimatedConfiguration(canvas, drawing, duration);
   }
+  out += EndClip(canvas);
+  out += OffCanvasMarks(canvas, drawing);
   out += Legend(canvas, drawing, /*animated=*/true);
   out += "</svg>\n";
   return out;

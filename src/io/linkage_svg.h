@@ -13,11 +13,12 @@
 //
 // RenderLinkageSvg draws every task configuration in one picture: the first task opaque with
 // its joint labels, the others faded, each task marker numbered 1..N. RenderLinkageAnimationSvg
-// draws one configuration that steps through the tasks with SMIL <animate> elements
-// (calcMode="discrete", one value per task, `seconds_per_task` each, looping forever) and a ring
-// that moves to the marker of the current task. Every link at every drawn configuration is one
-// element with class "link" (class "link ground" for a link of ground joints only). All text
-// is XML-escaped (EscapeXml of src/io/svg_plot.h).
+// draws one configuration that moves with SMIL <animate> elements, looping forever: through
+// motion_frames continuously when they are given (calcMode="linear"), with a ring lighting up
+// each task marker as it is passed; otherwise stepping through the tasks (calcMode="discrete",
+// one value per task, `seconds_per_task` each) with a ring that moves to the current task. Every
+// link at every drawn configuration is one element with class "link" (class "link ground" for a
+// link of ground joints only). All text is XML-escaped (EscapeXml of src/io/svg_plot.h).
 #pragma once
 
 #include <Eigen/Core>
@@ -55,14 +56,42 @@ struct LinkageDrawing {
   std::vector<std::vector<Eigen::Vector2d>> curves;
   std::string curve_label = "curve";  // the curves' name in the legend
 
-  // Animation: how long each task configuration is shown.
+  // Polylines of another circuit than the tasks' (for a four-bar: the other assembly's coupler
+  // curve), drawn dashed and labelled with other_curve_label. May be empty.
+  std::vector<std::vector<Eigen::Vector2d>> other_curves;
+  std::string other_curve_label = "other circuit";
+
+  // Lines printed under the legend (Grashof type, transmission range, defects, ...).
+  std::vector<std::string> notes;
+
+  // Animation: how long each task configuration is shown (without motion_frames).
   double seconds_per_task = 1.0;
+  // Continuous motion: the joints (as in joints_per_task) at every frame of one cycle. When
+  // given, the animation plays these frames (linear interpolation between them, looping back to
+  // frame 0) in seconds_per_cycle, and the marker of task t lights up while the frames near
+  // motion_task_frames[t] are shown (one entry per task, or none).
+  std::vector<std::vector<Eigen::Vector2d>> motion_frames;
+  std::vector<int> motion_task_frames;
+  double seconds_per_cycle = 6.0;
+
+  // Scaling: when the joints, curves and motion span more than max_zoom_out times the extent of
+  // the task markers, the view is fitted to the markers' box widened to that many times their
+  // extent (kept on the side of the linkage); what lies outside is clipped, and joints outside
+  // are marked by arrows at the frame's edge (class "off-canvas"). 0 disables it.
+  double max_zoom_out = 12.0;
+  // Prefix of the ids inside the SVG (its clip path), unique per picture of an HTML page.
+  std::string id = "linkage";
 
   // False, with the reason naming the field in *why (when not null), when a task has the wrong
   // number of joints, a link or ground index is out of range, a link has fewer than two joints,
-  // markers are given for a different number of tasks, a coordinate is not finite, or
-  // seconds_per_task is not positive. Rendering an invalid drawing skips what it cannot draw.
+  // markers are given for a different number of tasks, a coordinate is not finite, a motion
+  // frame has the wrong number of joints, motion_task_frames does not match the tasks or the
+  // frames, or seconds_per_task or seconds_per_cycle is not positive. Rendering an invalid drawing
+  // skips what it cannot draw.
   bool Validate(std::string* why) const;
+
+ private:
+  bool ValidateMotion(std::string* why) const;
 };
 
 // The static picture described above.

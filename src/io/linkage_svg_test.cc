@@ -128,6 +128,109 @@ TEST(LinkageSvg, AnimationHasOneValuePerTask) {
   for (int t = 0; t < kTasks; ++t) EXPECT_NEAR(xs[t], drawing.joints_per_task[t][2].x(), 1e-3);
 }
 
+// FourBarDrawing with a continuous motion of `frames` frames: the crank turning a full turn.
+LinkageDrawing MovingDrawing(int frames) {
+  LinkageDrawing drawing = FourBarDrawing();
+  const Eigen::Vector2d a(10.0, 20.0), b(50.0, 18.0);
+  for (int f = 0; f < frames; ++f) {
+    const double angle = 2.0 * std::acos(-1.0) * f / frames;
+    const Eigen::Vector2d c = a + 15.0 * Eigen::Vector2d(std::cos(angle), std::sin(angle));
+    const Eigen::Vector2d d = b + Eigen::Vector2d(0.0, 25.0);
+    drawing.motion_frames.push_back({a, b, c, d, 0.5 * (c + d)});
+  }
+  for (int t = 0; t < kTasks; ++t) drawing.motion_task_frames.push_back(10 * t);
+  return drawing;
+}
+
+TEST(LinkageSvg, MotionAnimatesEveryFrameContinuouslyAndLightsEachTask) {
+  const int frames = 72;
+  const LinkageDrawing drawing = MovingDrawing(frames);
+  std::string why;
+  ASSERT_TRUE(drawing.Validate(&why)) << why;
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(RenderLinkageAnimationSvg(drawing).c_str()), tinyxml2::XML_SUCCESS);
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  const std::vector<const tinyxml2::XMLElement*> links = WithClass(root, "link");
+  ASSERT_EQ(links.size(), drawing.links.size());
+  // The crank's moving end: one value per frame and the first again, linearly interpolated.
+  const tinyxml2::XMLElement* x2 = nullptr;
+  for (const tinyxml2::XMLElement* a = links[1]->FirstChildElement("animate"); a != nullptr;
+       a = a->NextSiblingElement("animate")) {
+    if (std::string(a->Attribute("attributeName")) == "x2") x2 = a;
+  }
+  ASSERT_NE(x2, nullptr);
+  EXPECT_STREQ(x2->Attribute("calcMode"), "linear");
+  const std::vector<double> xs = Numbers(x2->Attribute("values"));
+  ASSERT_EQ(xs.size(), static_cast<std::size_t>(frames + 1));
+  for (int f = 0; f < frames; ++f) EXPECT_NEAR(xs[f], drawing.motion_frames[f][2].x(), 1e-3);
+  EXPECT_EQ(xs.front(), xs.back());
+  // One highlight per task, shown (opacity 1) exactly at the 5 frames around its own frame.
+  const std::vector<const tinyxml2::XMLElement*> passed = WithClass(root, "task-passed");
+  ASSERT_EQ(passed.size(), static_cast<std::size_t>(kTasks));
+  for (int t = 0; t < kTasks; ++t) {
+    const std::vector<double> on =
+        Numbers(passed[t]->FirstChildElement("animate")->Attribute("values"));
+    ASSERT_EQ(on.size(), static_cast<std::size_t>(frames));
+    EXPECT_EQ(std::count(on.begin(), on.end(), 1.0), 5) << "task " << t;
+    EXPECT_EQ(on[10 * t], 1.0);
+  }
+  LinkageDrawing bad = drawing;
+  bad.motion_task_frames.back() = frames;
+  EXPECT_FALSE(bad.Validate(&why));
+  EXPECT_NE(why.find("motion_task_frames"), std::string::npos) << why;
+}
+
+TEST(LinkageSvg, OtherCircuitIsDashedAndLabelledAndNotesAreListed) {
+  LinkageDrawing drawing = FourBarDrawing();
+  drawing.other_curves.push_back({{20.0, 40.0}, {30.0, 45.0}, {40.0, 40.0}});
+  drawing.other_curve_label = "other circuit (never reached)";
+  drawing.notes = {"crank_rocker", "transmission 40-120 deg"};
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(RenderLinkageSvg(drawing).c_str()), tinyxml2::XML_SUCCESS);
+  const std::vector<const tinyxml2::XMLElement*> curves = WithClass(doc.RootElement(), "curve");
+  ASSERT_EQ(curves.size(), 2u);
+  EXPECT_EQ(curves[0]->Attribute("stroke-dasharray"), nullptr);
+  EXPECT_NE(curves[1]->Attribute("stroke-dasharray"), nullptr);
+  const std::vector<const tinyxml2::XMLElement*> labels =
+      WithClass(doc.RootElement(), "curve-label");
+  ASSERT_EQ(labels.size(), 1u);
+  EXPECT_STREQ(labels[0]->GetText(), "other circuit (never reached)");
+  const std::vector<const tinyxml2::XMLElement*> notes = WithClass(doc.RootElement(), "note");
+  ASSERT_EQ(notes.size(), 2u);
+  EXPECT_STREQ(notes[1]->GetText(), "transmission 40-120 deg");
+}
+
+TEST(LinkageSvg, AHugeLinkageIsScaledToItsTasksAndClipped) {
+  LinkageDrawing drawing = FourBarDrawing();
+  // The rocker pivot B moved 100 times the tasks' extent away.
+  for (auto& joints : drawing.joints_per_task) joints[1] = {5000.0, 18.0};
+  const std::string svg = RenderLinkageSvg(drawing);
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.Parse(svg.c_str()), tinyxml2::XML_SUCCESS);
+  const std::vector<double> box = Numbers(doc.RootElement()->Attribute("viewBox"));
+  ASSERT_EQ(box.size(), 4u);
+  double task_extent = 0.0;
+  for (const Eigen::Vector2d& p : drawing.task_points) {
+    for (const Eigen::Vector2d& q : drawing.task_points) {
+      task_extent = std::max(task_extent, (p - q).cwiseAbs().maxCoeff());
+    }
+    EXPECT_GT(p.x(), box[0]);
+    EXPECT_LT(p.x(), box[0] + box[2]);
+  }
+  // The view is at most max_zoom_out task extents wide plus margins, far short of B.
+  EXPECT_LT(box[2], 2.0 * drawing.max_zoom_out * task_extent);
+  EXPECT_LT(box[0] + box[2], 5000.0);
+  EXPECT_EQ(Named(doc.RootElement(), "clipPath").size(), 1u);
+  // B is marked at the frame's edge (other joints may be too, the view being task-sized).
+  bool marked_b = false;
+  for (const tinyxml2::XMLElement* mark : WithClass(doc.RootElement(), "off-canvas")) {
+    marked_b = marked_b || std::string(mark->FirstChildElement("text")->GetText()) == "B";
+  }
+  EXPECT_TRUE(marked_b);
+  // Without the huge pivot nothing is clipped.
+  EXPECT_EQ(RenderLinkageSvg(FourBarDrawing()).find("clipPath"), std::string::npos);
+}
+
 TEST(LinkageSvg, EscapesTheTitleAndJointNames) {
   LinkageDrawing drawing = FourBarDrawing();
   drawing.title = "run <&> \"one\"";
