@@ -48,7 +48,7 @@ if(SYNTH_BUILD_TESTS)
 endif()
 
 # Module libraries in dependency order: each may use only those before it.
-set(SYNTH_MODULES core solver parallel estimate io mechanisms refine analysis cli)
+set(SYNTH_MODULES core solver parallel estimate io mechanisms refine analysis report cli)
 foreach(module ${SYNTH_MODULES})
   if(EXISTS ${PROJECT_SOURCE_DIR}/src/${module}/CMakeLists.txt)
     add_subdirectory(src/${module})

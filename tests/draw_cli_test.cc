@@ -147,25 +147,40 @@ TEST_F(DrawCliTest, DrawsTheStillAndAnimatedPicturesOfACandidate) {
   ASSERT_EQ(moving.LoadFile(animated.c_str()), tinyxml2::XML_SUCCESS) << moving.ErrorStr();
   const tinyxml2::XMLElement* root = moving.RootElement();
   ASSERT_STREQ(root->Name(), "svg");
-  const std::vector<const tinyxml2::XMLElement*> animations = Named(root, "animate");
-  ASSERT_FALSE(animations.empty());
-  for (const tinyxml2::XMLElement* a : animations) {
-    const std::string values = a->Attribute("values");
-    EXPECT_EQ(std::count(values.begin(), values.end(), ';'), kTasks - 1) << values;
-  }
-  // The configurations were solved from the task points: the crank's moving end is where the
-  // made-up crank angles put it (SVG y is the world's −y).
+  // The animation moves continuously: the crank's moving end runs round its circle in 60 or
+  // more frames (linearly interpolated), and every task point is lit once as it is passed.
   const std::vector<const tinyxml2::XMLElement*> links = WithClass(root, "link");
   ASSERT_EQ(links.size(), 4u);
   const std::vector<double> xs = AnimatedValues(links[1], "x2");
   const std::vector<double> ys = AnimatedValues(links[1], "y2");
-  ASSERT_EQ(xs.size(), static_cast<std::size_t>(kTasks));
-  ASSERT_EQ(ys.size(), static_cast<std::size_t>(kTasks));
-  for (int t = 0; t < kTasks; ++t) {
-    const Eigen::Vector2d c = CrankPivot(MadeUp(), kAngleStep * t);
-    EXPECT_NEAR(xs[t], c.x(), 1e-3) << "task " << t;
-    EXPECT_NEAR(ys[t], -c.y(), 1e-3) << "task " << t;
+  ASSERT_GE(xs.size(), 61u);
+  ASSERT_EQ(xs.size(), ys.size());
+  const double crank = (MadeUp().C0 - MadeUp().A).norm();
+  double largest_step = 0.0;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    EXPECT_NEAR(std::hypot(xs[k], ys[k]), crank, 1e-2) << "frame " << k;
+    if (k > 0)
+      largest_step = std::max(largest_step, std::hypot(xs[k] - xs[k - 1], ys[k] - ys[k - 1]));
   }
+  EXPECT_LT(largest_step, 0.1 * crank);  // small steps, not one jump per task
+  EXPECT_EQ(WithClass(root, "task-passed").size(), static_cast<std::size_t>(kTasks));
+  // The still picture's configurations were solved from the task points: the crank's moving
+  // end is where the made-up crank angles put it (SVG y is the world's −y).
+  for (const tinyxml2::XMLElement* pose : WithClass(svg, "task-pose")) {
+    const int t = pose->IntAttribute("data-task") - 1;
+    const tinyxml2::XMLElement* crank_line = WithClass(pose, "link")[1];
+    const Eigen::Vector2d c = CrankPivot(MadeUp(), kAngleStep * t);
+    EXPECT_NEAR(crank_line->DoubleAttribute("x2"), c.x(), 1e-3) << "task " << t;
+    EXPECT_NEAR(crank_line->DoubleAttribute("y2"), -c.y(), 1e-3) << "task " << t;
+  }
+  // The legend names the Grashof type, the transmission range and the defects.
+  std::string notes;
+  for (const tinyxml2::XMLElement* note : WithClass(svg, "note")) notes += note->GetText();
+  EXPECT_NE(notes.find("crank_rocker"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("transmission angle"), std::string::npos) << notes;
+  EXPECT_NE(notes.find("defects: none"), std::string::npos) << notes;
+  // The crank-rocker's other assembly is a circuit of its own, dashed and labelled.
+  EXPECT_EQ(WithClass(svg, "curve-label").size(), 1u);
 }
 
 TEST_F(DrawCliTest, UsesConfigurationsCsvWhenPresent) {
@@ -179,13 +194,13 @@ TEST_F(DrawCliTest, UsesConfigurationsCsvWhenPresent) {
   const CommandResult result = RunSynth("draw " + Run());
   ASSERT_EQ(result.exit_code, 0) << result.output;
   tinyxml2::XMLDocument doc;
-  ASSERT_EQ(doc.LoadFile((run_ / "drawings" / "candidate-0-animated.svg").c_str()),
-            tinyxml2::XML_SUCCESS);
-  const std::vector<const tinyxml2::XMLElement*> links = WithClass(doc.RootElement(), "link");
-  ASSERT_EQ(links.size(), 4u);
-  const std::vector<double> xs = AnimatedValues(links[1], "x2");
-  ASSERT_EQ(xs.size(), static_cast<std::size_t>(kTasks));
-  for (int t = 0; t < kTasks; ++t) EXPECT_NEAR(xs[t], 10 + t, 1e-9);
+  ASSERT_EQ(doc.LoadFile((run_ / "drawings" / "candidate-0.svg").c_str()), tinyxml2::XML_SUCCESS);
+  const std::vector<const tinyxml2::XMLElement*> poses = WithClass(doc.RootElement(), "task-pose");
+  ASSERT_EQ(poses.size(), static_cast<std::size_t>(kTasks));
+  for (const tinyxml2::XMLElement* pose : poses) {
+    const int t = pose->IntAttribute("data-task") - 1;
+    EXPECT_NEAR(WithClass(pose, "link")[1]->DoubleAttribute("x2"), 10 + t, 1e-9);
+  }
 
   // A missing task row is bad input naming the file.
   csv.erase(csv.rfind("0,8,"));
@@ -282,6 +297,17 @@ TEST_F(DrawCliTest, WattOneNeedsConfigurationsAndDrawsTaskFrames) {
   ASSERT_EQ(doc.LoadFile((run_ / "drawings" / "candidate-0.svg").c_str()), tinyxml2::XML_SUCCESS);
   EXPECT_EQ(WithClass(doc.RootElement(), "link").size(), 6u * 3u);
   EXPECT_EQ(WithClass(doc.RootElement(), "task-frame").size(), 3u);
+  // The task frame's origin P is a joint of the end-effector plate F-G-P (link 5), and the
+  // end effector's path is drawn.
+  bool tied = false;
+  for (const tinyxml2::XMLElement* link : WithClass(doc.RootElement(), "link")) {
+    if (std::string(link->Name()) != "polygon") continue;
+    const std::vector<double> corners = Numbers(link->Attribute("points"));
+    tied = tied || (corners.size() == 6 && std::abs(corners[4] - 3) < 1e-9 &&
+                    std::abs(corners[5] + 4) < 1e-9 && std::abs(corners[0] - 3) < 1e-9);
+  }
+  EXPECT_TRUE(tied);
+  EXPECT_FALSE(WithClass(doc.RootElement(), "curve").empty());
   tinyxml2::XMLDocument moving;
   ASSERT_EQ(moving.LoadFile((run_ / "drawings" / "candidate-0-animated.svg").c_str()),
             tinyxml2::XML_SUCCESS);

@@ -4,7 +4,7 @@ synth_add_library(NAME cli_commands
        fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
        certificate_scope.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
-       synth_analysis)
+       synth_analysis synth_report)
 if(CLI11_FOUND)
   target_link_libraries(synth_cli_commands PUBLIC CLI11::CLI11)
 else()

@@ -1,0 +1,2 @@
+synth_add_library(NAME report SRCS run_directory.cc candidate_drawing.cc
+  DEPS synth_analysis synth_io yaml-cpp nlohmann_json::nlohmann_json)
