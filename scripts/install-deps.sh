@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that building and testing synth needs. Idempotent and
-# non-interactive; run as root or through sudo.
+# non-interactive; run as root or through sudo. (chromium: the test that opens report.html in a
+# headless browser.)
 set -euo pipefail
 packages=(
   cmake g++ make
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev libceres-dev
   libopenmpi-dev openmpi-bin
+  chromium
 )
 if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=DEBIAN_FRONTEND "$0" "$@"

@@ -15,6 +15,8 @@ synth_add_cli_test(cli_test synth_solver)
 synth_add_cli_test(fourbar_cli_test synth_mechanisms)
 synth_add_cli_test(watt1_cli_test)
 synth_add_cli_test(draw_cli_test synth_mechanisms tinyxml2::tinyxml2)
+# Opens report.html in headless Chromium (skipped when /usr/bin/chromium is absent).
+synth_add_cli_test(report_cli_test)
 synth_add_cli_test(warm_start_cli_test synth_mechanisms)
 synth_add_cli_test(soundness_cli_test synth_solver)
 synth_add_cli_test(target_cli_test)

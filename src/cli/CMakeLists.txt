@@ -1,7 +1,7 @@
 synth_add_library(NAME cli_commands
   SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc target_run.cc
        estimate_command.cc
-       fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
+       fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc report_command.cc
        certificate_scope.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
        synth_analysis synth_report)

@@ -26,5 +26,6 @@ int ResumeFourBar(const std::string& dir, const MonodromyFlags& flags, const Cer
 int ResumeWatt1(const std::string& dir, const MonodromyFlags& flags, const CertifyFlags& certify);
 Command RegisterCertify(CLI::App& app);
 Command RegisterDraw(CLI::App& app);
+Command RegisterReport(CLI::App& app);
 
 }  // namespace synth::cli

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
       synth::cli::RegisterTrack(app), synth::cli::RegisterSolve(app),
       synth::cli::RegisterResume(app), synth::cli::RegisterEstimate(app),
       synth::cli::RegisterFourBar(app), synth::cli::RegisterWatt1(app), synth::cli::RegisterCertify(app),
-      synth::cli::RegisterDraw(app)};
+      synth::cli::RegisterDraw(app), synth::cli::RegisterReport(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

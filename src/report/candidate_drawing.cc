@@ -76,17 +76,21 @@ std::vector<Eigen::Vector2d> ClosedPath(const MotionCircuit& circuit) {
 
 // The motion of circuit 0 as animation frames: a closed circuit once round, an open range
 // forth and back; the tasks on other circuits are not passed (−1).
-void SetMotionFrames(const LinkageMotion& motion, LinkageDrawing* drawing) {
+void SetMotionFrames(CandidatePicture* picture) {
+  const LinkageMotion& motion = picture->motion;
   if (motion.circuits.empty() || motion.circuits[0].frames.size() < 2) return;
   const MotionCircuit& circuit = motion.circuits[0];
-  for (const MotionFrame& frame : circuit.frames) drawing->motion_frames.push_back(frame.joints);
+  LinkageDrawing& drawing = picture->drawing;
+  auto add = [&](const MotionFrame& frame) {
+    drawing.motion_frames.push_back(frame.joints);
+    picture->input_angles.push_back(frame.input_angle);
+  };
+  for (const MotionFrame& frame : circuit.frames) add(frame);
   if (!circuit.closed) {
-    for (std::size_t k = circuit.frames.size() - 2; k >= 1; --k) {
-      drawing->motion_frames.push_back(circuit.frames[k].joints);
-    }
+    for (std::size_t k = circuit.frames.size() - 2; k >= 1; --k) add(circuit.frames[k]);
   }
   for (const TaskFrameMatch& match : motion.tasks) {
-    drawing->motion_task_frames.push_back(match.circuit == 0 ? match.frame : -1);
+    drawing.motion_task_frames.push_back(match.circuit == 0 ? match.frame : -1);
   }
 }
 
@@ -224,8 +228,8 @@ Expected<CandidatePicture> DrawFourBar(const RunDirectory& run, const CandidateR
     (circuit.holds_tasks ? drawing.curves : drawing.other_curves).push_back(ClosedPath(circuit));
   }
   drawing.curve_label = "coupler curve";
-  drawing.other_curve_label = "other circuit (not reachable)";
-  SetMotionFrames(picture.motion, &drawing);
+  drawing.other_curve_label = "other circuit (not reachable from task 1)";
+  SetMotionFrames(&picture);
   picture.defects = DefectNames(defects);
   drawing.notes =
       LoopNotes("", ClassifyGrashof(linkage), FindTransmissionAngleRange(linkage), picture.defects);
@@ -263,7 +267,7 @@ Expected<CandidatePicture> DrawWatt1(const RunDirectory& run, const CandidateRow
     drawing.curves.push_back(ClosedPath(picture.motion.circuits[0]));
   }
   drawing.curve_label = "end-effector path";
-  SetMotionFrames(picture.motion, &drawing);
+  SetMotionFrames(&picture);
   const auto& a = at_tasks[0];
   const MadeUpFourBar loop{a[kJointA], a[kJointB], a[kJointC], a[kJointD], a[kJointF]};
   const GrashofType type = ClassifyGrashof(loop);

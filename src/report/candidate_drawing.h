@@ -33,6 +33,8 @@ struct CandidatePicture {
   LinkageDrawing drawing;
   LinkageMotion motion;
   std::vector<std::string> defects;  // names of the candidate's defects ("circuit", ...)
+  // The input angle (radians, from configuration 0 / pose 1) of each drawing.motion_frames entry.
+  std::vector<double> input_angles;
 };
 
 struct MechanismDrawing {
