@@ -64,7 +64,7 @@ std::string Chromium(const fs::path& profile, const std::string& flags, const fs
 TEST(ReportCommand, FourBarReportLoadsInChromiumWithoutConsoleErrors) {
   if (!fs::exists(kChromium)) GTEST_SKIP() << kChromium << " is not installed (Debian: chromium)";
   const fs::path dir = MakeTempDir("synth_report_cli_test", "five_points");
-  const fs::path run = dir / "run";
+  const fs::path run = dir / "fourbar-five-points";
   const CommandResult solve =
       RunSynth("fourbar " + std::string(SYNTH_SOURCE_DIR) +
                "/tasks/fourbar-five-points.yaml --quiet --seed 1 --out " + run.string());
@@ -96,7 +96,7 @@ TEST(ReportCommand, FourBarReportLoadsInChromiumWithoutConsoleErrors) {
   std::string ignored;
   ASSERT_EQ(
       Shell(Chromium(dir / "profile",
-                     "--window-size=1400,1500 --screenshot='" + screenshot.string() + "'", page),
+                     "--window-size=1400,1400 --screenshot='" + screenshot.string() + "'", page),
             dir / "shot.log", &ignored),
       0)
       << ReadFile(dir / "shot.log");

@@ -108,7 +108,7 @@ std::string SolveSection(const RunDirectory& run) {
     loops = std::move(*table);
   }
   return "<h2>Solve</h2>\n" + Paragraphs(SolveSentences(run.summary, loops)) +
-         EstimatesChart(run, loops) + Paragraphs(CandidateSentences(run.summary));
+         Paragraphs(CandidateSentences(run.summary)) + EstimatesChart(run, loops);
 }
 
 // Long numbers shown to 6 significant digits (the CSV keeps every digit).
@@ -222,7 +222,8 @@ std::string Page(const RunDirectory& run, const DrawnCandidates& drawn) {
                    ? ", variant " + run.summary["variant"].get<std::string>()
                    : std::string())) +
          ". Click a row to see that candidate move; click a column's head to sort.</p>\n";
-  out += TaskSection(run) + SolveSection(run);
+  out += "<div class=\"columns\">\n<div>\n" + TaskSection(run) + "</div>\n<div>\n" +
+         SolveSection(run) + "</div>\n</div>\n";
   out += "<h2>Candidates</h2>\n<div class=\"columns\">\n<div>\n" + CandidateTable(run) +
          "</div>\n<div>\n" + ViewerSection(drawn.stills) + "</div>\n</div>\n";
   out += "<h2>Columns</h2>\n" + ColumnLegend(run);

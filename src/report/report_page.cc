@@ -33,7 +33,9 @@ svg#player { width: 100%; height: auto; border: 1px solid #ccc; background: #fff
 .notes { font-size: 0.85em; margin: 0.3em 0; padding-left: 1.2em; }
 .notes li.defect { color: #b00020; }
 .still svg { width: 100%; height: auto; }
-.chart { max-width: 36em; }
+.chart { max-width: 44em; }
+.chart svg { width: 100%; height: auto; }
+pre.task { max-height: 10em; white-space: pre-wrap; }
 )CSS";
 
 constexpr std::string_view kScript = R"JS(
