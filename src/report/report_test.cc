@@ -136,7 +136,18 @@ TEST(ReportText, EstimatesAreSaidInClassesWithSymmetriesAndMissingOnesAreSaidSo)
   ASSERT_GE(sentences.size(), 4u);
   EXPECT_EQ(sentences[0], "The system has 12 solutions (2 classes of 6 symmetric solutions each).");
   EXPECT_EQ(sentences[2], "No capture-recapture estimates: no monodromy loops were run.");
-  EXPECT_NE(sentences[3].find("not certified"), std::string::npos) << sentences[3];
+  EXPECT_EQ(sentences[3],
+            "Completeness was not certified: no trace test was run (--certify runs it).");
+  // A trace test that ran and failed says so; one inherited from the cache says that.
+  nlohmann::json failed = summary;
+  failed["trace_test"] = {{"performed", true}, {"passed", false}, {"status", "failed"}};
+  EXPECT_EQ(SolveSentences(failed, CsvTable{})[3],
+            "The set is NOT certified complete: the trace test failed.");
+  nlohmann::json inherited = summary;
+  inherited["trace_test"] = {
+      {"performed", false}, {"passed", true}, {"inherited_from", "cache.txt"}, {"scope", "full"}};
+  EXPECT_EQ(SolveSentences(inherited, CsvTable{})[3],
+            "The set is certified complete by the trace test (inherited from the cache entry).");
 }
 
 TEST(DrawingFor, KnowsTheFourBarAndTheWattOneAndNothingElse) {

@@ -151,7 +151,10 @@ std::string EstimateSentence(const Json& summary, const CsvTable& loops) {
 }
 
 std::string TraceTestSentence(const Json& trace) {
-  if (!trace.is_object()) return "Completeness was not certified (no trace test was asked for).";
+  const bool inherited = trace.is_object() && trace.contains("inherited_from");
+  if (!trace.is_object() || (!trace.value("performed", false) && !inherited)) {
+    return "Completeness was not certified: no trace test was run (--certify runs it).";
+  }
   const bool passed = trace.value("passed", false);
   const std::string scope = trace.value("scope", std::string());
   std::string text = passed ? "The set is certified complete by the trace test"
