@@ -69,6 +69,9 @@ Json MotionData(const CandidatePicture& picture) {
   std::vector<Eigen::Vector2d> tasks = d.task_points;
   for (const TaskFrame& frame : d.task_frames) tasks.push_back(frame.position);
   c["tasks"] = PointList(tasks);
+  Json task_angles = Json::array();
+  for (const TaskFrame& frame : d.task_frames) task_angles.push_back(Rounded(frame.angle));
+  c["task_angles"] = std::move(task_angles);
   c["path"] = d.curves.empty() ? Json::array() : PointList(d.curves.front());
   c["other_paths"] = Json::array();
   for (const auto& curve : d.other_curves) c["other_paths"].push_back(PointList(curve));
@@ -164,7 +167,12 @@ std::string ViewerSection(const std::string& stills) {
          "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"1\" value=\"0\"> "
          "<span id=\"frame-info\"></span> <strong id=\"task-info\"></strong></div>\n"
          "<svg id=\"player\" xmlns=\"http://www.w3.org/2000/svg\" viewBox=\"0 0 1 1\" "
-         "width=\"640\" height=\"480\"></svg>\n<ul id=\"viewer-notes\" class=\"notes\"></ul>\n"
+         "width=\"640\" height=\"480\"></svg>\n"
+         "<div class=\"player-legend\">Solid blue: the path of the coupler point (Watt I: the "
+         "task frame's origin on link 5) over the circuit that holds the tasks; dashed grey: "
+         "the other circuit, not reachable from task 1; pink rings: task points, filled while "
+         "the linkage passes them; red and green strokes: task frames' x and y axes.</div>\n"
+         "<ul id=\"viewer-notes\" class=\"notes\"></ul>\n"
          "<h3>Drawing at the tasks</h3>\n" +
          stills + "</div>\n";
 }

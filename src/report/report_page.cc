@@ -30,6 +30,7 @@ dl.legend dd { margin: 0 0 0.4em 1em; }
 svg#player { width: 100%; height: auto; border: 1px solid #ccc; background: #fff; }
 .controls { margin: 0.3em 0; font-size: 0.9em; }
 .controls input[type=range] { width: 50%; vertical-align: middle; }
+.player-legend { font-size: 0.75em; color: #555; margin: 0.2em 0; }
 .notes { font-size: 0.85em; margin: 0.3em 0; padding-left: 1.2em; }
 .notes li.defect { color: #b00020; }
 .still svg { width: 100%; height: auto; }
@@ -171,11 +172,24 @@ constexpr std::string_view kScript = R"JS(
           'stroke-linecap': 'round', 'stroke-dasharray': ground ? 0.02 * s + ',' + 0.012 * s : ''},
           svg);
     });
+    c.task_angles.forEach(function (angle, k) {
+      var p = c.tasks[k], r = 0.07 * s;
+      [[angle, '#d62728'], [angle + Math.PI / 2, '#2ca02c']].forEach(function (axis) {
+        make('line', {x1: p[0], y1: -p[1], x2: p[0] + r * Math.cos(axis[0]),
+            y2: -p[1] - r * Math.sin(axis[0]), stroke: axis[1], 'stroke-width': 0.005 * s,
+            'class': 'task-frame'}, svg);
+      });
+    });
     var joints = c.names.map(function () {
       return make('circle', {r: 0.012 * s, fill: '#fff', stroke: '#000',
           'stroke-width': 0.004 * s}, svg);
     });
-    player.elements = {markers: markers, links: links, joints: joints};
+    var labels = c.names.map(function (name) {
+      var t = make('text', {'font-size': 0.032 * s, 'font-weight': 'bold', fill: '#222'}, svg);
+      t.textContent = name;
+      return t;
+    });
+    player.elements = {markers: markers, links: links, joints: joints, labels: labels, scale: s};
   }
 
   // Joint j at a fractional frame position (linear between frames, cyclic).
@@ -199,6 +213,10 @@ constexpr std::string_view kScript = R"JS(
     });
     player.elements.joints.forEach(function (e, j) {
       e.setAttribute('cx', at[j][0]); e.setAttribute('cy', -at[j][1]);
+    });
+    var offset = 0.025 * player.elements.scale;
+    player.elements.labels.forEach(function (e, j) {
+      e.setAttribute('x', at[j][0] + offset); e.setAttribute('y', -at[j][1] - offset);
     });
     var n = c.frames.length, frame = Math.round(player.position) % n, passed = [];
     c.task_frames.forEach(function (f, k) {
