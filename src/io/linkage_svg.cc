@@ -862,6 +862,7 @@ std::string PassedTasks(const Canvas& canvas, const LinkageDrawing& drawing,
       continue;
     }
     const int at = drawing.motion_task_frames[t];
+    if (at < 0) continue;  // never passed
     auto near = [at, frames](std::size_t k) {
       const int gap = std::abs(static_cast<int>(k) - at);
       return std::min(gap, frames - gap) <= 2;
@@ -987,7 +988,7 @@ bool LinkageDrawing::ValidateMotion(std::string* why) const {
                 " frames for " + std::to_string(joints_per_task.size()) + " tasks");
   }
   for (int f : motion_task_frames) {
-    if (f < 0 || f >= static_cast<int>(motion_frames.size())) {
+    if (f < -1 || f >= static_cast<int>(motion_frames.size())) {
       return fail("motion_task_frames: frame " + std::to_string(f) + " is not in motion_frames");
     }
   }

@@ -69,7 +69,8 @@ struct LinkageDrawing {
   // Continuous motion: the joints (as in joints_per_task) at every frame of one cycle. When
   // given, the animation plays these frames (linear interpolation between them, looping back to
   // frame 0) in seconds_per_cycle, and the marker of task t lights up while the frames near
-  // motion_task_frames[t] are shown (one entry per task, or none).
+  // motion_task_frames[t] are shown (one entry per task, −1 for a task the motion does not pass,
+  // or none).
   std::vector<std::vector<Eigen::Vector2d>> motion_frames;
   std::vector<int> motion_task_frames;
   double seconds_per_cycle = 6.0;
