@@ -107,5 +107,17 @@ TEST(ReportCommand, FourBarReportLoadsInChromiumWithoutConsoleErrors) {
   fs::remove_all(dir);
 }
 
+TEST(ReportCommand, ADirectoryThatIsNotARunIsBadInputNamingWhatIsMissing) {
+  const fs::path dir = MakeTempDir("synth_report_cli_test", "not_a_run");
+  const CommandResult missing = RunSynth("report " + (dir / "nowhere").string());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.output.find("no such run directory"), std::string::npos) << missing.output;
+  const CommandResult empty = RunSynth("report " + dir.string());
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_NE(empty.output.find("summary.json"), std::string::npos) << empty.output;
+  EXPECT_FALSE(fs::exists(dir / "report.html"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace synth
