@@ -279,6 +279,58 @@ Expected<CandidatePicture> DrawWatt1(const RunDirectory& run, const CandidateRow
   return picture;
 }
 
+std::map<std::string, std::string> FourBarColumns() {
+  return {
+      {"A_x", "Ground pivot A (crank), x"},
+      {"A_y", "Ground pivot A (crank), y"},
+      {"B_x", "Ground pivot B (rocker), x"},
+      {"B_y", "Ground pivot B (rocker), y"},
+      {"C_x", "Moving pivot C (crank end) in configuration 0, x"},
+      {"C_y", "Moving pivot C (crank end) in configuration 0, y"},
+      {"D_x", "Moving pivot D (rocker end) in configuration 0, x"},
+      {"D_y", "Moving pivot D (rocker end) in configuration 0, y"},
+      {"len_AC", "Crank length |AC| (the input)"},
+      {"len_BD", "Rocker length |BD| (the output)"},
+      {"len_CD", "Coupler length |CD|"},
+      {"len_CP", "Coupler triangle side |CP| to the coupler point"},
+      {"len_DP", "Coupler triangle side |DP| to the coupler point"},
+      {"len_AB", "Ground length |AB|"},
+      {"grashof",
+       "Grashof type with AC as input: crank_rocker (crank turns fully), double_crank, "
+       "rocker_crank, double_rocker, change_point, non_grashof (no link turns fully)"},
+  };
+}
+
+std::map<std::string, std::string> Watt1Columns() {
+  return {
+      {"grashof_ACDB", "Grashof type of the four-bar loop A-C-D-B with AC as input"},
+      {"len_AB", "Ground length |AB|"},
+      {"len_AC", "Crank triangle side |AC|"},
+      {"len_AE", "Crank triangle side |AE|"},
+      {"len_CE", "Crank triangle side |CE|"},
+      {"len_BD", "Rocker length |BD|"},
+      {"len_CD", "Coupler triangle side |CD|"},
+      {"len_CF", "Coupler triangle side |CF|"},
+      {"len_DF", "Coupler triangle side |DF|"},
+      {"len_EG", "Dyad link length |EG|"},
+      {"len_FG", "End-effector link length |FG| (link 5 carries the task frame)"},
+      {"cognate_B_x", "Pivot B of the Watt I cognate with the same motion of link 5, x"},
+      {"cognate_B_y", "Pivot B of the Watt I cognate with the same motion of link 5, y"},
+  };
+}
+
+// linkages.csv's joint columns of a Watt I.
+std::map<std::string, std::string> Watt1JointColumns() {
+  std::map<std::string, std::string> columns;
+  for (const char* joint : {"A", "B", "C", "D", "E", "F", "G"}) {
+    for (const char* axis : {"x", "y"}) {
+      columns[std::string(joint) + "_" + axis] =
+          std::string("Joint ") + joint + " at pose 1, " + axis;
+    }
+  }
+  return columns;
+}
+
 // Every mechanism that can be drawn (a mechanism registry will take this over).
 std::vector<MechanismDrawing> MakeDrawings() {
   MechanismDrawing fourbar;
@@ -292,6 +344,7 @@ std::vector<MechanismDrawing> MakeDrawings() {
   fourbar.optional_configuration_joints = {"P"};
   fourbar.read_tasks = ReadFourBarTasks;
   fourbar.draw = DrawFourBar;
+  fourbar.column_help = FourBarColumns();
   MechanismDrawing watt1;
   watt1.name = "watt1";
   watt1.display_name = "Watt I";
@@ -302,6 +355,8 @@ std::vector<MechanismDrawing> MakeDrawings() {
   watt1.configuration_joints = watt1.stored_joints;
   watt1.read_tasks = ReadWatt1Tasks;
   watt1.draw = DrawWatt1;
+  watt1.column_help = Watt1JointColumns();
+  watt1.column_help.merge(Watt1Columns());
   return {fourbar, watt1};
 }
 

@@ -20,6 +20,7 @@
 #include "src/io/linkage_svg.h"
 #include "src/report/run_directory.h"
 
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -46,6 +47,8 @@ struct MechanismDrawing {
   std::vector<std::string> stored_joints;                  // linkages.csv columns <J>_x, <J>_y
   std::vector<std::string> configuration_joints;           // required in configurations.csv
   std::vector<std::string> optional_configuration_joints;  // read when all are there
+  // What the mechanism's own columns of linkages.csv mean (docs/outputs.md).
+  std::map<std::string, std::string> column_help;
   // Reads tasks.yaml into run->task_points or run->task_poses (and run->units when given).
   Expected<bool> (*read_tasks)(const std::string& path, RunDirectory* run) = nullptr;
   Expected<CandidatePicture> (*draw)(const RunDirectory& run, const CandidateRow& candidate,

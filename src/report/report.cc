@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <system_error>
@@ -130,14 +131,15 @@ bool IsDefectCell(const std::string& column, const std::string& value) {
 
 std::string CandidateTable(const RunDirectory& run) {
   const CsvTable& t = run.linkages;
+  const std::map<std::string, std::string> help = DrawingFor(run.mechanism)->column_help;
   std::string out =
       "<input id=\"filter\" type=\"search\" placeholder=\"filter: words, or terms "
       "such as grashof=crank_rocker transmission_min_deg&gt;30\">\n"
       "<div id=\"filter-status\"></div>\n<div class=\"table-wrap\">"
       "<table id=\"candidates\" class=\"candidates\">\n<thead><tr>";
   for (const std::string& column : t.header) {
-    out += "<th data-column=\"" + Html(column) + "\" title=\"" +
-           Html(ColumnHelp(run.mechanism, column)) + "\">" + Html(column) + "</th>";
+    out += "<th data-column=\"" + Html(column) + "\" title=\"" + Html(ColumnHelp(help, column)) +
+           "\">" + Html(column) + "</th>";
   }
   out += "</tr></thead>\n<tbody>\n";
   const int id_column = t.Column("candidate");
@@ -153,10 +155,10 @@ std::string CandidateTable(const RunDirectory& run) {
 }
 
 std::string ColumnLegend(const RunDirectory& run) {
+  const std::map<std::string, std::string> help = DrawingFor(run.mechanism)->column_help;
   std::string out = "<dl class=\"legend\">\n";
   for (const std::string& column : run.linkages.header) {
-    out +=
-        "<dt>" + Html(column) + "</dt><dd>" + Html(ColumnHelp(run.mechanism, column)) + "</dd>\n";
+    out += "<dt>" + Html(column) + "</dt><dd>" + Html(ColumnHelp(help, column)) + "</dd>\n";
   }
   return out + "</dl>\n";
 }

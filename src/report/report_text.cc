@@ -33,46 +33,6 @@ std::map<std::string, std::string> CommonColumns() {
   };
 }
 
-std::map<std::string, std::string> FourBarColumns() {
-  return {
-      {"A_x", "Ground pivot A (crank), x"},
-      {"A_y", "Ground pivot A (crank), y"},
-      {"B_x", "Ground pivot B (rocker), x"},
-      {"B_y", "Ground pivot B (rocker), y"},
-      {"C_x", "Moving pivot C (crank end) in configuration 0, x"},
-      {"C_y", "Moving pivot C (crank end) in configuration 0, y"},
-      {"D_x", "Moving pivot D (rocker end) in configuration 0, x"},
-      {"D_y", "Moving pivot D (rocker end) in configuration 0, y"},
-      {"len_AC", "Crank length |AC| (the input)"},
-      {"len_BD", "Rocker length |BD| (the output)"},
-      {"len_CD", "Coupler length |CD|"},
-      {"len_CP", "Coupler triangle side |CP| to the coupler point"},
-      {"len_DP", "Coupler triangle side |DP| to the coupler point"},
-      {"len_AB", "Ground length |AB|"},
-      {"grashof",
-       "Grashof type with AC as input: crank_rocker (crank turns fully), double_crank, "
-       "rocker_crank, double_rocker, change_point, non_grashof (no link turns fully)"},
-  };
-}
-
-std::map<std::string, std::string> Watt1Columns() {
-  return {
-      {"grashof_ACDB", "Grashof type of the four-bar loop A-C-D-B with AC as input"},
-      {"len_AB", "Ground length |AB|"},
-      {"len_AC", "Crank triangle side |AC|"},
-      {"len_AE", "Crank triangle side |AE|"},
-      {"len_CE", "Crank triangle side |CE|"},
-      {"len_BD", "Rocker length |BD|"},
-      {"len_CD", "Coupler triangle side |CD|"},
-      {"len_CF", "Coupler triangle side |CF|"},
-      {"len_DF", "Coupler triangle side |DF|"},
-      {"len_EG", "Dyad link length |EG|"},
-      {"len_FG", "End-effector link length |FG| (link 5 carries the task frame)"},
-      {"cognate_B_x", "Pivot B of the Watt I cognate with the same motion of link 5, x"},
-      {"cognate_B_y", "Pivot B of the Watt I cognate with the same motion of link 5, y"},
-  };
-}
-
 std::string Number(double value, int decimals = 0) {
   char buffer[64];
   std::snprintf(buffer, sizeof(buffer), "%.*f", decimals, value);
@@ -181,15 +141,13 @@ std::string KrawczykSentence(const Json& summary) {
 
 }  // namespace
 
-std::string ColumnHelp(const std::string& mechanism, const std::string& column) {
-  const std::map<std::string, std::string> specific =
-      mechanism == "watt1" ? Watt1Columns() : FourBarColumns();
-  if (const auto found = specific.find(column); found != specific.end()) return found->second;
+std::string ColumnHelp(const std::map<std::string, std::string>& mechanism_columns,
+                       const std::string& column) {
+  if (const auto found = mechanism_columns.find(column); found != mechanism_columns.end()) {
+    return found->second;
+  }
   const std::map<std::string, std::string> common = CommonColumns();
   if (const auto found = common.find(column); found != common.end()) return found->second;
-  if (mechanism == "watt1" && column.size() == 3 && column[1] == '_') {
-    return "Joint " + column.substr(0, 1) + " at pose 1, " + column.substr(2);
-  }
   return "See docs/outputs.md";
 }
 

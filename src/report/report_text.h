@@ -6,14 +6,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <string>
 #include <vector>
 
 namespace synth {
 
-// What a column of linkages.csv means (docs/outputs.md), or a pointer to the docs for a column
-// this version does not know.
-std::string ColumnHelp(const std::string& mechanism, const std::string& column);
+// What a column of linkages.csv means (docs/outputs.md): the mechanism's own explanation
+// (MechanismDrawing::column_help), else one shared by the mechanisms, else a pointer to the docs
+// for a column this version does not know.
+std::string ColumnHelp(const std::map<std::string, std::string>& mechanism_columns,
+                       const std::string& column);
 
 // Sentences (plain text, not escaped) on how many solutions were found and how, the estimates of
 // the total, and the certificates, from summary.json and loops.csv (may be empty).
