@@ -74,9 +74,22 @@ double LargestJointDistance(const std::vector<Eigen::Vector2d>& a,
   return largest;
 }
 
+// The largest joint displacement between consecutive frames (the closing step included).
+double LargestFrameStep(const MotionCircuit& circuit) {
+  double largest = 0.0;
+  const std::size_t n = circuit.frames.size();
+  for (std::size_t k = 0; k + 1 < n + (circuit.closed && n > 1 ? 1 : 0); ++k) {
+    largest = std::max(largest, LargestJointDistance(circuit.frames[k].joints,
+                                                     circuit.frames[(k + 1) % n].joints));
+  }
+  return largest;
+}
+
 // The frame of `circuits` nearest to each configuration (joints in the frames' order).
 std::vector<TaskFrameMatch> MatchTasks(const std::vector<MotionCircuit>& circuits,
                                        const std::vector<std::vector<Eigen::Vector2d>>& configs) {
+  std::vector<double> steps;
+  for (const MotionCircuit& circuit : circuits) steps.push_back(LargestFrameStep(circuit));
   std::vector<TaskFrameMatch> matches;
   for (const std::vector<Eigen::Vector2d>& config : configs) {
     TaskFrameMatch best;
@@ -86,9 +99,12 @@ std::vector<TaskFrameMatch> MatchTasks(const std::vector<MotionCircuit>& circuit
       for (std::size_t f = 0; f < frames.size(); ++f) {
         const double distance = LargestJointDistance(frames[f].joints, config);
         if (distance < best.distance) {
-          best = {static_cast<int>(c), static_cast<int>(f), distance};
+          best = {static_cast<int>(c), static_cast<int>(f), distance, false};
         }
       }
+    }
+    if (best.distance < std::numeric_limits<double>::infinity()) {
+      best.reached = best.distance <= steps[static_cast<std::size_t>(best.circuit)] + 1e-12;
     }
     matches.push_back(best);
   }

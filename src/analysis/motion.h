@@ -58,6 +58,10 @@ struct TaskFrameMatch {
   int circuit = 0;
   int frame = 0;
   double distance = 0;  // largest joint distance between that frame and the task configuration
+  // The motion passes the task: distance is at most the circuit's largest joint step between
+  // consecutive frames. False when the task's configuration is another assembly than the one
+  // the motion carries along (a Watt I whose dyad is assembled otherwise at that pose).
+  bool reached = false;
 };
 
 struct LinkageMotion {

@@ -77,6 +77,7 @@ TEST(SampleFourBarMotion, CrankRockerHasTwoClosedCircuitsAndFindsItsTasks) {
   ASSERT_EQ(motion.tasks.size(), tasks.size());
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     EXPECT_EQ(motion.tasks[k].circuit, 0);
+    EXPECT_TRUE(motion.tasks[k].reached);
     // Frames are 2° apart in crank angle; the nearest one is within a degree of the task.
     const MotionFrame& f = motion.circuits[0].frames[motion.tasks[k].frame];
     EXPECT_LT(std::abs(std::remainder(f.input_angle - angles[k], 2 * kPi)), kPi / 180 + 1e-9)
@@ -165,7 +166,31 @@ TEST(SampleWatt1Motion, CarriesTheTaskFrameOnLink5ThroughEveryTask) {
     // The nearest frame is within one frame step (≤ 2π/180 of crank) of the task.
     EXPECT_LT((f.joints[7] - poses[k].position).norm(), 0.2) << "task " << k;
     EXPECT_LT(motion.tasks[k].distance, 0.2);
+    EXPECT_TRUE(motion.tasks[k].reached);
   }
+}
+
+TEST(SampleWatt1Motion, ATaskOnTheOtherDyadAssemblyIsNotReached) {
+  const Joints joints = TestSixBar();
+  std::vector<std::array<Complex, 4>> rotations;
+  Pose2 first;
+  const std::vector<Pose2> poses = SampleWatt1Poses(joints, {0.0, 0.4, 0.8}, first, &rotations);
+  ASSERT_EQ(poses.size(), 3u);
+  std::vector<std::array<double, 4>> angles;
+  for (const auto& r : rotations) {
+    angles.push_back({std::arg(r[0]), std::arg(r[1]), std::arg(r[2]), std::arg(r[3])});
+  }
+  std::vector<Joints> at_tasks = Watt1JointsAtRotations(joints, angles);
+  // Task 3 with G mirrored in the line E F: the dyad's other assembly at the same crank angle.
+  Joints& other = at_tasks[2];
+  const Eigen::Vector2d e = other[kJointE], u = (other[kJointF] - e).normalized();
+  const Eigen::Vector2d g = other[kJointG] - e;
+  other[kJointG] = e + 2.0 * g.dot(u) * u - g;
+  const LinkageMotion motion = SampleWatt1Motion(at_tasks, poses);
+  ASSERT_EQ(motion.tasks.size(), 3u);
+  EXPECT_TRUE(motion.tasks[0].reached);
+  EXPECT_TRUE(motion.tasks[1].reached);
+  EXPECT_FALSE(motion.tasks[2].reached) << motion.tasks[2].distance;
 }
 
 TEST(MotionOptions, RefusesTooFewFrames) {

@@ -90,7 +90,7 @@ void SetMotionFrames(CandidatePicture* picture) {
     for (std::size_t k = circuit.frames.size() - 2; k >= 1; --k) add(circuit.frames[k]);
   }
   for (const TaskFrameMatch& match : motion.tasks) {
-    drawing.motion_task_frames.push_back(match.circuit == 0 ? match.frame : -1);
+    drawing.motion_task_frames.push_back(match.circuit == 0 && match.reached ? match.frame : -1);
   }
 }
 
@@ -236,6 +236,20 @@ Expected<CandidatePicture> DrawFourBar(const RunDirectory& run, const CandidateR
   return picture;
 }
 
+// Tasks whose configuration the motion from pose 1 does not pass (another assembly of the
+// dyad or the loop there), as a defect and a legend line.
+void AddUnreachedTasks(CandidatePicture* picture) {
+  std::string unreached;
+  for (std::size_t t = 0; t < picture->motion.tasks.size(); ++t) {
+    if (picture->motion.tasks[t].reached) continue;
+    unreached += (unreached.empty() ? "" : ", ") + std::to_string(t + 1);
+  }
+  if (unreached.empty()) return;
+  picture->defects.push_back("assembly (tasks " + unreached + " not reached from pose 1)");
+  picture->drawing.notes.push_back("not reached by the motion from pose 1 (another assembly): " +
+                                   std::string("tasks ") + unreached);
+}
+
 Expected<CandidatePicture> DrawWatt1(const RunDirectory& run, const CandidateRow& candidate,
                                      const MechanismDrawing& mechanism) {
   if (!run.configurations || !run.configurations->joints.contains(candidate.id)) {
@@ -276,6 +290,7 @@ Expected<CandidatePicture> DrawWatt1(const RunDirectory& run, const CandidateRow
     drawing.notes =
         LoopNotes(" of A-C-D-B", type, FindTransmissionAngleRange(loop), picture.defects);
   }
+  AddUnreachedTasks(&picture);
   return picture;
 }
 
