@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package that building and testing synth needs. Idempotent and
-# non-interactive; run as root or through sudo.
+# non-interactive; run as root or through sudo. (chromium: the test that opens report.html in a
+# headless browser.)
 set -euo pipefail
 packages=(
   cmake g++ make
@@ -8,6 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev libceres-dev
   libopenmpi-dev openmpi-bin
   python3-ezdxf
+  chromium
 )
 if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=DEBIAN_FRONTEND "$0" "$@"

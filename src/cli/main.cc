@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   commands.push_back(synth::cli::RegisterDraw(app));
   commands.push_back(synth::cli::RegisterRank(app));
   commands.push_back(synth::cli::RegisterExport(app));
+  commands.push_back(synth::cli::RegisterReport(app));
   synth::cli::AddHelpExamples(app);
   try {
     app.parse(argc, argv);

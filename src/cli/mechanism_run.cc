@@ -1,4 +1,6 @@
 #include "src/cli/mechanism_run.h"
+#include "src/mechanisms/mechanism.h"
+#include "src/report/report.h"
 
 #include "src/cli/draw_command.h"
 #include "src/cli/run_support.h"
@@ -221,6 +223,20 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
   }
 }
 
+// report.html (src/report/report.h) for the finished run. The run's results are in its CSV
+// files already, so a report that cannot be made is a warning, not a failed run.
+void WriteRunReport(const std::string& dir, const std::string& mechanism) {
+  if (!FindDrawing(mechanism)) return;  // a mechanism without drawings has no report
+  const Expected<ReportSummary> written = WriteReport(dir, FindDrawing);
+  if (!written) {
+    std::fprintf(stderr, "warning: report.html not written: %s\n",
+                 ToString(written.error()).c_str());
+    return;
+  }
+  std::fprintf(stderr, "report: %s (%d candidates, %d drawn)\n", written->path.c_str(),
+               written->candidates, written->drawn);
+}
+
 int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver& solver,
            MonodromyRunResult& result, const MonodromyFlags& flags, const CertifyFlags& certify,
            const MechanismFinish& finish, CacheUse& cache, int svg) {
@@ -272,6 +288,7 @@ int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver&
       code = kExitRuntimeFailure;
     }
   }
+  if (code != kExitInterrupted) WriteRunReport(dir, setup.command);
   return code;
 }
 

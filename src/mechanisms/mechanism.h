@@ -11,6 +11,7 @@
 #include "src/core/random.h"
 #include "src/core/types.h"
 #include "src/io/csv.h"
+#include "src/report/run_directory.h"
 #include "src/solver/solution_set.h"
 #include "src/solver/start_pair.h"
 #include "src/solver/system.h"
@@ -100,6 +101,9 @@ class Mechanism {
   virtual CandidateResult FindCandidates(const MechanismTask& task, const SolutionSet& set,
                                          const VectorXc& parameters,
                                          const CandidateOptions& options) const = 0;
+
+  // How `synth draw` and the report draw this mechanism's runs; nullopt when they cannot.
+  virtual std::optional<MechanismDrawing> Drawing() const { return std::nullopt; }
 };
 
 // Every mechanism synth knows, in the order the command line lists them.
@@ -107,5 +111,8 @@ std::span<const Mechanism* const> Mechanisms();
 
 // The mechanism called `name`, or nullptr.
 const Mechanism* FindMechanism(std::string_view name);
+
+// The drawing of the mechanism called `name` (a DrawingLookup for src/report).
+std::optional<MechanismDrawing> FindDrawing(std::string_view name);
 
 }  // namespace synth

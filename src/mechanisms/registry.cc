@@ -38,4 +38,9 @@ const Mechanism* FindMechanism(std::string_view name) {
   return nullptr;
 }
 
+std::optional<MechanismDrawing> FindDrawing(std::string_view name) {
+  const Mechanism* mechanism = FindMechanism(name);
+  return mechanism ? mechanism->Drawing() : std::nullopt;
+}
+
 }  // namespace synth

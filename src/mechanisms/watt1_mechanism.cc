@@ -14,6 +14,7 @@
 #include "src/mechanisms/ranking.h"
 #include "src/mechanisms/watt1.h"
 #include "src/refine/refine.h"
+#include "src/report/candidate_drawing.h"
 
 #include <cmath>
 #include <map>
@@ -273,6 +274,8 @@ class Watt1MechanismImpl final : public Mechanism {
                     " with a defect-free four-bar loop)";
     return result;
   }
+
+  std::optional<MechanismDrawing> Drawing() const override { return Watt1Drawing(); }
 
  private:
   static const Watt1Task& TaskOf(const MechanismTask& task) {
