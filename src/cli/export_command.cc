@@ -4,6 +4,7 @@
 #include "src/cli/run_support.h"
 #include "src/io/file_util.h"
 #include "src/io/linkage_export.h"
+#include "src/mechanisms/mechanism.h"
 
 #include <cstdio>
 #include <filesystem>
@@ -30,6 +31,7 @@ int RunExport(const ExportArgs& args) {
   options.directory = args.directory;
   options.candidate = args.candidate;
   options.frames_per_circuit = args.frames;
+  options.parts = FindExportPart;
   Expected<LinkageExport> linkage = LoadLinkageExport(options);
   if (!linkage) {
     PrintErrors(linkage.error());

@@ -233,36 +233,50 @@ bool HasJoints(const LinkageExport& out, const std::string& names) {
 
 // Everything that depends on the mechanism: which task file it has, which joints it needs, its
 // curve and (Watt I) the frame on link 5. A new mechanism is one more branch here.
-bool AddMechanismPart(const std::string& tasks_path, const MotionOptions& motion,
-                      LinkageExport* out, ErrorList* errors) {
-  if (out->mechanism == "fourbar") {
-    Expected<FourBarTask> task = ReadFourBarTask(tasks_path);
-    if (!task)
-      return errors->insert(errors->end(), task.error().begin(), task.error().end()), false;
-    if (!HasJoints(*out, "ABCD") || !FindJoint(out->tasks.front().joints, "P")) {
-      errors->push_back(FileError("", 0, "a four-bar needs joints A, B, C, D and P"));
-      return false;
-    }
-    out->units = task->units;
-    AddFourBarPart(motion, out);
-    return true;
+}  // namespace
+
+bool AddFourBarExport(const MotionOptions& motion, LinkageExport* out, ErrorList* errors) {
+  if (!HasJoints(*out, "ABCD") || !FindJoint(out->tasks.front().joints, "P")) {
+    errors->push_back(FileError("", 0, "a four-bar needs joints A, B, C, D and P"));
+    return false;
   }
-  if (out->mechanism == "watt1") {
-    Expected<Watt1Task> task = ReadWatt1Task(tasks_path);
-    if (!task)
-      return errors->insert(errors->end(), task.error().begin(), task.error().end()), false;
-    if (!HasJoints(*out, "ABCDEFG") || task->poses.empty()) {
-      errors->push_back(FileError("", 0, "a Watt I needs joints A to G and its poses"));
-      return false;
-    }
-    out->units = task->units;
-    AddWatt1Part(*task, motion, out);
-    return true;
+  AddFourBarPart(motion, out);
+  return true;
+}
+
+bool FourBarExportPart(const std::string& tasks_path, const MotionOptions& motion,
+                       LinkageExport* out, ErrorList* errors) {
+  Expected<FourBarTask> task = ReadFourBarTask(tasks_path);
+  if (!task) return errors->insert(errors->end(), task.error().begin(), task.error().end()), false;
+  out->units = task->units;
+  return AddFourBarExport(motion, out, errors);
+}
+
+bool Watt1ExportPart(const std::string& tasks_path, const MotionOptions& motion, LinkageExport* out,
+                     ErrorList* errors) {
+  Expected<Watt1Task> task = ReadWatt1Task(tasks_path);
+  if (!task) return errors->insert(errors->end(), task.error().begin(), task.error().end()), false;
+  if (!HasJoints(*out, "ABCDEFG") || task->poses.empty()) {
+    errors->push_back(FileError("", 0, "a Watt I needs joints A to G and its poses"));
+    return false;
   }
-  errors->push_back(FileError(
-      "", 0,
-      "run.json: command '" + out->mechanism + "' is not a mechanism run (fourbar or watt1)"));
-  return false;
+  out->units = task->units;
+  AddWatt1Part(*task, motion, out);
+  return true;
+}
+
+namespace {
+
+// The mechanism's part through `parts`, or an error naming a run that has none.
+bool AddMechanismPart(const ExportPartLookup& parts, const std::string& tasks_path,
+                      const MotionOptions& motion, LinkageExport* out, ErrorList* errors) {
+  const std::optional<ExportPart> part = parts ? parts(out->mechanism) : std::nullopt;
+  if (!part) {
+    errors->push_back(FileError(
+        "", 0, "run.json: command '" + out->mechanism + "' is not a mechanism run that exports"));
+    return false;
+  }
+  return (*part)(tasks_path, motion, out, errors);
 }
 
 }  // namespace
@@ -287,7 +301,7 @@ Expected<LinkageExport> LoadLinkageExport(const ExportOptions& options) {
   if (!ReadCandidateRow((dir / "linkages.csv").string(), options.candidate, &out, &errors) ||
       !ReadCandidateTasks((dir / "configurations.csv").string(), options.candidate, &out,
                           &errors) ||
-      !AddMechanismPart((dir / "tasks.yaml").string(), motion, &out, &errors)) {
+      !AddMechanismPart(options.parts, (dir / "tasks.yaml").string(), motion, &out, &errors)) {
     return Fail(errors);
   }
   for (ExportedTask& task : out.tasks) {

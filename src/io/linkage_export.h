@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -72,10 +73,29 @@ struct LinkageExport {
   std::vector<CurveCircuit> curve;  // the coupler / end-effector curve, circuit by circuit
 };
 
+struct MotionOptions;  // src/analysis/motion.h
+
+// The part of an export that depends on the mechanism: reads the run's tasks.yaml, checks
+// the joints read from the run and adds the mechanism's curve (and, for a Watt I, the frame
+// offset on link 5); false with `errors` filled.
+using ExportPart = bool (*)(const std::string& tasks_path, const MotionOptions& motion,
+                            LinkageExport* out, ErrorList* errors);
+// The export part of the mechanism called `name` (the registry's, for the command line).
+using ExportPartLookup = std::function<std::optional<ExportPart>(std::string_view name)>;
+
+// The parts of the four-bar path generator and the Watt I six-bar.
+bool FourBarExportPart(const std::string& tasks_path, const MotionOptions& motion,
+                       LinkageExport* out, ErrorList* errors);
+bool Watt1ExportPart(const std::string& tasks_path, const MotionOptions& motion, LinkageExport* out,
+                     ErrorList* errors);
+// A four-bar's joints check and coupler curve, for four-bar mechanisms whose task files differ.
+bool AddFourBarExport(const MotionOptions& motion, LinkageExport* out, ErrorList* errors);
+
 struct ExportOptions {
   std::string directory;         // the run directory
   int candidate = 0;             // linkages.csv's `candidate`
   int frames_per_circuit = 180;  // curve samples per circuit (at least 60)
+  ExportPartLookup parts;        // by run.json's "command"
 };
 
 // Reads the run directory; an error names the file (and line) that is missing or wrong, or the

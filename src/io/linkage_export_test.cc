@@ -12,6 +12,14 @@
 namespace synth {
 namespace {
 
+// The export parts of the mechanisms these tests write runs of (the command line takes them
+// from the mechanism registry).
+std::optional<ExportPart> TestParts(std::string_view name) {
+  if (name == "fourbar") return FourBarExportPart;
+  if (name == "watt1") return Watt1ExportPart;
+  return std::nullopt;
+}
+
 namespace fs = std::filesystem;
 
 // The crank-rocker of tasks/fourbar-five-points.yaml (candidate 0 of its run) at three of its
@@ -50,7 +58,7 @@ class LinkageExportTest : public ::testing::Test {
     ASSERT_TRUE(WriteFileAtomically((dir_ / name).string(), text, &error)) << error;
   }
   LinkageExport Load() {
-    Expected<LinkageExport> linkage = LoadLinkageExport({dir_.string(), 0, 120});
+    Expected<LinkageExport> linkage = LoadLinkageExport({dir_.string(), 0, 120, TestParts});
     EXPECT_TRUE(linkage.has_value()) << (linkage ? "" : ToString(linkage.error()));
     return linkage ? *linkage : LinkageExport{};
   }
@@ -172,16 +180,16 @@ TEST_F(LinkageExportTest, DxfFollowsTheGroupCodeRules) {
 }
 
 TEST_F(LinkageExportTest, ErrorsNameTheFile) {
-  Expected<LinkageExport> missing = LoadLinkageExport({dir_.string(), 7, 180});
+  Expected<LinkageExport> missing = LoadLinkageExport({dir_.string(), 7, 180, TestParts});
   ASSERT_FALSE(missing.has_value());
   EXPECT_NE(ToString(missing.error()).find("linkages.csv"), std::string::npos);
   EXPECT_NE(ToString(missing.error()).find("no candidate 7"), std::string::npos);
   Write("run.json", R"({"command": "solve"})");
-  Expected<LinkageExport> solve = LoadLinkageExport({dir_.string(), 0, 180});
+  Expected<LinkageExport> solve = LoadLinkageExport({dir_.string(), 0, 180, TestParts});
   ASSERT_FALSE(solve.has_value());
   EXPECT_NE(ToString(solve.error()).find("not a mechanism run"), std::string::npos);
   fs::remove(dir_ / "run.json");
-  EXPECT_FALSE(LoadLinkageExport({dir_.string(), 0, 180}).has_value());
+  EXPECT_FALSE(LoadLinkageExport({dir_.string(), 0, 180, TestParts}).has_value());
 }
 
 TEST(ExportFormat, Names) {

@@ -829,6 +829,15 @@ Expected<bool> ReadBurmesterTasksForDrawing(const std::string& path, RunDirector
   return true;
 }
 
+// synth export of a Burmester four-bar: the units of its task file, then the four-bar's part.
+bool BurmesterExportPart(const std::string& tasks_path, const MotionOptions& motion,
+                         LinkageExport* out, ErrorList* errors) {
+  Expected<BurmesterTask> task = ReadBurmesterTask(tasks_path);
+  if (!task) return errors->insert(errors->end(), task.error().begin(), task.error().end()), false;
+  out->units = task->units;
+  return AddFourBarExport(motion, out, errors);
+}
+
 class BurmesterMechanismImpl final : public Mechanism {
  public:
   std::string_view name() const override { return "burmester"; }
@@ -839,6 +848,7 @@ class BurmesterMechanismImpl final : public Mechanism {
     drawing.read_tasks = ReadBurmesterTasksForDrawing;
     return drawing;
   }
+  std::optional<ExportPart> Export() const override { return BurmesterExportPart; }
   std::string_view description() const override {
     return "Every four-bar whose coupler takes the five task poses (Burmester's dyads)";
   }

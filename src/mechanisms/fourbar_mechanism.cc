@@ -610,6 +610,7 @@ class FourBarMechanismImpl final : public Mechanism {
   }
 
   std::optional<MechanismDrawing> Drawing() const override { return FourBarDrawing(); }
+  std::optional<ExportPart> Export() const override { return FourBarExportPart; }
 
  private:
   static const FourBarTask& TaskOf(const MechanismTask& task) {

@@ -11,6 +11,7 @@
 #include "src/core/random.h"
 #include "src/core/types.h"
 #include "src/io/csv.h"
+#include "src/io/linkage_export.h"
 #include "src/report/run_directory.h"
 #include "src/solver/solution_set.h"
 #include "src/solver/start_pair.h"
@@ -104,6 +105,8 @@ class Mechanism {
 
   // How `synth draw` and the report draw this mechanism's runs; nullopt when they cannot.
   virtual std::optional<MechanismDrawing> Drawing() const { return std::nullopt; }
+  // What `synth export` adds for this mechanism (src/io/linkage_export.h); nullopt: no export.
+  virtual std::optional<ExportPart> Export() const { return std::nullopt; }
 };
 
 // Every mechanism synth knows, in the order the command line lists them.
@@ -114,5 +117,8 @@ const Mechanism* FindMechanism(std::string_view name);
 
 // The drawing of the mechanism called `name` (a DrawingLookup for src/report).
 std::optional<MechanismDrawing> FindDrawing(std::string_view name);
+
+// The export part of the mechanism called `name` (an ExportPartLookup for src/io).
+std::optional<ExportPart> FindExportPart(std::string_view name);
 
 }  // namespace synth

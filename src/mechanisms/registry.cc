@@ -38,6 +38,11 @@ const Mechanism* FindMechanism(std::string_view name) {
   return nullptr;
 }
 
+std::optional<ExportPart> FindExportPart(std::string_view name) {
+  const Mechanism* mechanism = FindMechanism(name);
+  return mechanism ? mechanism->Export() : std::nullopt;
+}
+
 std::optional<MechanismDrawing> FindDrawing(std::string_view name) {
   const Mechanism* mechanism = FindMechanism(name);
   return mechanism ? mechanism->Drawing() : std::nullopt;

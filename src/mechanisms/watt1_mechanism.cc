@@ -276,6 +276,7 @@ class Watt1MechanismImpl final : public Mechanism {
   }
 
   std::optional<MechanismDrawing> Drawing() const override { return Watt1Drawing(); }
+  std::optional<ExportPart> Export() const override { return Watt1ExportPart; }
 
  private:
   static const Watt1Task& TaskOf(const MechanismTask& task) {
