@@ -28,76 +28,65 @@ struct CertifyArgs {
   bool quiet = false;  // no progress of the W' search on stderr
 };
 
-int RunCertify(CertifyArgs& args) {
+// The input files, from the run directory where not given; false when some are missing.
+bool ResolveInputPaths(CertifyArgs& args) {
   namespace fs = std::filesystem;
   if (!args.directory.empty()) {
-    if (args.system_path.empty())
-      args.system_path = (fs::path(args.directory) / "system.yaml").string();
-    if (args.parameters_path.empty()) {
-      args.parameters_path = (fs::path(args.directory) / "parameters.csv").string();
-    }
-    if (args.solutions_path.empty()) {
-      args.solutions_path = (fs::path(args.directory) / "solutions.csv").string();
-    }
+    const fs::path dir(args.directory);
+    if (args.system_path.empty()) args.system_path = (dir / "system.yaml").string();
+    if (args.parameters_path.empty()) args.parameters_path = (dir / "parameters.csv").string();
+    if (args.solutions_path.empty()) args.solutions_path = (dir / "solutions.csv").string();
   }
   if (args.system_path.empty() || args.parameters_path.empty() || args.solutions_path.empty()) {
     std::fprintf(stderr, "give a run directory, or --system, --parameters and --solutions\n");
-    return kExitBadInput;
+    return false;
   }
-  Expected<SystemFile> file = ReadSystemFile(args.system_path);
-  if (!file) {
-    PrintErrors(file.error());
-    return kExitBadInput;
-  }
-  const PolynomialSystem& system = file->system;
-  Expected<VectorXc> parameters = ReadParametersCsv(args.parameters_path, system.parameters);
-  if (!parameters) {
-    PrintErrors(parameters.error());
-    return kExitBadInput;
-  }
-  Expected<std::vector<VectorXc>> points =
-      ReadPointsCsv(args.solutions_path, system.variables, "", nullptr);
-  if (!points) {
-    PrintErrors(points.error());
-    return kExitBadInput;
-  }
+  return true;
+}
+
+// The set to certify: distinct points (a point listed twice is not a set of distinct
+// solutions, and is refused as input); false after printing what is wrong.
+bool ReadCertifyInput(const CertifyArgs& args, SystemFile* file, VectorXc* parameters,
+                      std::vector<VectorXc>* points) {
+  Expected<SystemFile> read = ReadSystemFile(args.system_path);
+  if (!read) return PrintErrors(read.error()), false;
+  *file = std::move(*read);
+  Expected<VectorXc> p = ReadParametersCsv(args.parameters_path, file->system.parameters);
+  if (!p) return PrintErrors(p.error()), false;
+  *parameters = std::move(*p);
+  Expected<std::vector<VectorXc>> x =
+      ReadPointsCsv(args.solutions_path, file->system.variables, "", nullptr);
+  if (!x) return PrintErrors(x.error()), false;
+  *points = std::move(*x);
   if (points->empty()) {
     std::fprintf(stderr, "%s: no solutions\n", args.solutions_path.c_str());
-    return kExitBadInput;
+    return false;
   }
-  // A set with a point listed twice is not a set of distinct solutions: reject it as input.
+  return true;
+}
+
+// The points as a solution set (one class each), or nullopt after naming a repeated row.
+std::optional<SolutionSet> DistinctSet(const CertifyArgs& args, const PolynomialSystem& system,
+                                       const VectorXc& parameters,
+                                       const std::vector<VectorXc>& points) {
   MonodromyOptions defaults;
   SolutionSet distinct(system, {}, defaults.tolerance, 1);
-  for (std::size_t i = 0; i < points->size(); ++i) {
-    const int previous = distinct.FindPoint((*points)[i]);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const int previous = distinct.FindPoint(points[i]);
     if (previous >= 0) {
       std::fprintf(stderr,
                    "%s: row %zu duplicates row %d (the same solution twice); remove duplicates "
                    "before certifying\n",
                    args.solutions_path.c_str(), i + 1, previous + 1);
-      return kExitBadInput;
+      return std::nullopt;
     }
-    distinct.InsertClass((*points)[i], *parameters);
+    distinct.InsertClass(points[i], parameters);
   }
-  {
-    TraceTestOptions options;
-    std::string why;
-    if (!args.certify.ToOptions(system, args.flags, 0, &options, &why)) {
-      std::fprintf(stderr, "%s\n", why.c_str());
-      return kExitBadInput;
-    }
-  }
-  const Evaluator evaluator(system);
-  CertifyOptions krawczyk_options;
-  krawczyk_options.threads = args.flags.threads;
-  CertificationResult result;
-  result.requested = true;
-  result.rounds = 1;
-  result.krawczyk = CertifySolutions(evaluator, *points, *parameters, krawczyk_options);
-  const CertifySummary& krawczyk = result.krawczyk;
-  RunTraceTestFor(system, {}, distinct, *parameters, args.flags, args.certify, 0, !args.quiet,
-                  &result);
-  SetScope(system, args.flags.seed, &result);
+  return distinct;
+}
+
+// The verdicts on stdout, the warning about uncertified points on stderr.
+void PrintCertification(const CertifyArgs& args, const CertificationResult& result) {
   const TraceTestResult& trace = result.trace;
   std::printf(
       "trace test: %s, residual %.3g (bending %.3g), %lld solutions, %lld other solutions, "
@@ -112,18 +101,45 @@ int RunCertify(CertifyArgs& args) {
     // stdout has said it; stderr repeats only the warning of a component scope.
     PrintScope(result, /*quiet=*/true);
   }
-  std::printf("%s\n", krawczyk.BriefReport().c_str());
+  std::printf("%s\n", result.krawczyk.BriefReport().c_str());
   std::string rows;
-  for (int point : UncertifiedPoints(krawczyk)) {
+  for (int point : UncertifiedPoints(result.krawczyk)) {
     rows += (rows.empty() ? "" : ", ") + std::to_string(point + 1);
   }
   const std::string warning = UncertifiedPointsWarning(
-      krawczyk, "data row" + std::string(rows.find(',') == std::string::npos ? " " : "s ") + rows +
-                    " of " + args.solutions_path +
-                    (args.directory.empty() ? ""
-                                            : " (uncertified_points in certificate.json, "
-                                              "0-based)"));
+      result.krawczyk,
+      "data row" + std::string(rows.find(',') == std::string::npos ? " " : "s ") + rows + " of " +
+          args.solutions_path +
+          (args.directory.empty() ? "" : " (uncertified_points in certificate.json, 0-based)"));
   if (!warning.empty()) std::fprintf(stderr, "%s\n", warning.c_str());
+}
+
+int RunCertify(CertifyArgs& args) {
+  if (!ResolveInputPaths(args)) return kExitBadInput;
+  SystemFile file;
+  VectorXc parameters;
+  std::vector<VectorXc> points;
+  if (!ReadCertifyInput(args, &file, &parameters, &points)) return kExitBadInput;
+  const PolynomialSystem& system = file.system;
+  const std::optional<SolutionSet> distinct = DistinctSet(args, system, parameters, points);
+  if (!distinct) return kExitBadInput;
+  TraceTestOptions options;
+  std::string why;
+  if (!args.certify.ToOptions(system, args.flags, 0, &options, &why)) {
+    std::fprintf(stderr, "%s\n", why.c_str());
+    return kExitBadInput;
+  }
+  const Evaluator evaluator(system);
+  CertifyOptions krawczyk_options;
+  krawczyk_options.threads = args.flags.threads;
+  CertificationResult result;
+  result.requested = true;
+  result.rounds = 1;
+  result.krawczyk = CertifySolutions(evaluator, points, parameters, krawczyk_options);
+  RunTraceTestFor(system, {}, *distinct, parameters, args.flags, args.certify, 0, !args.quiet,
+                  &result);
+  SetScope(system, args.flags.seed, &result);
+  PrintCertification(args, result);
   if (!args.directory.empty()) {
     nlohmann::json certificate;
     AddCertification(args.directory, result, certificate);

@@ -216,6 +216,117 @@ bool CheckLinearSolver(const MonodromySolver& solver) {
   return false;
 }
 
+namespace {
+
+// What a monodromy run does between loops: the progress display, the checkpoint (every loop
+// end, mid-pass saves throttled) and the stopping checks of the command line (runaway sets,
+// a checkpoint that cannot be written, --coverage).
+class RunObserver {
+ public:
+  RunObserver(const MonodromySolver& solver, const MonodromyFlags& flags,
+              const std::string& directory, const MonodromyState* resume)
+      : flags_(flags),
+        checkpoint_path_((std::filesystem::path(directory) / kCheckpointFile).string()),
+        options_(flags.ToOptions()),
+        reporter_({.quiet = flags.quiet,
+                   .stale_loops = options_.stale_loops,
+                   .stale_min_paths = options_.stale_min_paths}),
+        history_(resume ? resume->loops : std::vector<LoopRecord>{}),
+        bezout_bound_(BezoutBound(solver.system())),
+        fingerprint_(CheckpointFingerprint(solver.system(), flags.seed)) {
+    estimator_.window = flags.window;
+  }
+
+  MonodromyCallbacks Callbacks() {
+    MonodromyCallbacks callbacks;
+    callbacks.on_progress = [this](const PassProgress& p) { reporter_.OnPass(p); };
+    callbacks.on_checkpoint = [this](const MonodromyStateView& state) { OnCheckpoint(state); };
+    callbacks.on_loop = [this](const LoopRecord& record, const SolutionSet& set) {
+      return OnLoop(record, set);
+    };
+    return callbacks;
+  }
+
+  // Ends the display, turns a stop by the checks above into a failure, and writes the final
+  // checkpoint, whatever ended the run.
+  void Finish(const MonodromySolver& solver, MonodromyRunResult& result) {
+    reporter_.Finish();
+    MonodromySummary& summary = result.summary;
+    if (!failed_because_.empty() && summary.termination == MonodromyTermination::kStoppedByRule) {
+      // Not a result: a set that grows without bound, or of mostly failed paths, is noise;
+      // and a run whose checkpoint is lost cannot be resumed.
+      summary.termination = MonodromyTermination::kFailed;
+      summary.message = failed_because_;
+      std::fprintf(stderr, "%s\n", failed_because_.c_str());
+    }
+    MonodromyStateView state = solver.View();
+    state.elapsed_seconds = summary.wall_seconds;
+    if (summary.termination != MonodromyTermination::kFailed) Save(state);
+    result.estimates = EstimateLoops(Counts(summary.loops), estimator_);
+  }
+
+ private:
+  bool Save(const MonodromyStateView& state) {
+    std::string error;
+    if (WriteCheckpoint(checkpoint_path_, state, fingerprint_, &error)) return true;
+    std::fprintf(stderr, "cannot write checkpoint %s: %s\n", checkpoint_path_.c_str(),
+                 error.c_str());
+    NoteOutputWriteFailure();
+    return false;
+  }
+
+  void OnCheckpoint(const MonodromyStateView& state) {
+    // Loop ends always write (that is when solutions are added). Mid-pass saves are throttled
+    // to one every few seconds, and to at most about 5% of the run's time when a save is slow
+    // (a state of a hundred thousand solutions takes seconds to write).
+    const bool loop_end = state.pending_loop == 0;
+    const auto now = std::chrono::steady_clock::now();
+    const double interval = std::max(3.0, 20.0 * last_write_seconds_);
+    if (!loop_end && now - last_write_ < std::chrono::duration<double>(interval)) return;
+    if (!Save(state)) {
+      failed_because_ = "stopped: the checkpoint " + checkpoint_path_ + " cannot be written";
+    }
+    last_write_ = std::chrono::steady_clock::now();
+    last_write_seconds_ = std::chrono::duration<double>(last_write_ - now).count();
+  }
+
+  bool OnLoop(const LoopRecord& record, const SolutionSet& set) {
+    history_.push_back(record);
+    const std::vector<LoopEstimates> estimates = EstimateLoops(Counts(history_), estimator_);
+    reporter_.OnLoop(record, estimates.back(), set.orbit_size());
+    if (failed_because_.empty()) {
+      failed_because_ = RunawayDiagnosis(history_, set.num_points(), bezout_bound_);
+    }
+    if (!failed_because_.empty()) return false;
+    if (flags_.coverage > 0) {
+      const Estimate& s = estimates.back().schnabel;
+      const bool covered =
+          s.available && static_cast<double>(record.known_after) >= flags_.coverage * s.value;
+      coverage_hits_ = covered ? coverage_hits_ + 1 : 0;
+      if (coverage_hits_ >= 2) return false;
+    }
+    return true;
+  }
+
+  const MonodromyFlags& flags_;
+  const std::string checkpoint_path_;
+  const MonodromyOptions options_;
+  ProgressReporter reporter_;
+  EstimatorOptions estimator_;
+  std::vector<LoopRecord> history_;
+  const std::int64_t bezout_bound_;
+  const std::string fingerprint_;
+  int coverage_hits_ = 0;
+  // Set when the run must stop as failed: a runaway, or a checkpoint that cannot be written
+  // (a full disk: going on would only lose more work).
+  std::string failed_because_;
+  std::chrono::steady_clock::time_point last_write_ =
+      std::chrono::steady_clock::now() - std::chrono::hours(1);
+  double last_write_seconds_ = 0;
+};
+
+}  // namespace
+
 MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& flags,
                                 const std::string& directory, const VectorXc& base,
                                 const std::vector<VectorXc>& starts, const MonodromyState* resume) {
@@ -227,134 +338,56 @@ MonodromyRunResult RunMonodromy(MonodromySolver& solver, const MonodromyFlags& f
     return refused;
   }
   InstallInterruptHandler();
-  const std::string checkpoint_path = (std::filesystem::path(directory) / kCheckpointFile).string();
-  const MonodromyOptions solver_options = flags.ToOptions();
-  ProgressReporter reporter({.quiet = flags.quiet,
-                             .stale_loops = solver_options.stale_loops,
-                             .stale_min_paths = solver_options.stale_min_paths});
-  EstimatorOptions estimator;
-  estimator.window = flags.window;
-  std::vector<LoopRecord> history = resume ? resume->loops : std::vector<LoopRecord>{};
-  int coverage_hits = 0;
-  const std::int64_t bezout_bound = BezoutBound(solver.system());
-  // Set when the run must stop as failed: a runaway, or a checkpoint that cannot be written
-  // (a full disk: going on would only lose more work).
-  std::string failed_because;
-  auto last_write = std::chrono::steady_clock::now() - std::chrono::hours(1);
-  const std::string print = CheckpointFingerprint(solver.system(), flags.seed);
-
-  MonodromyCallbacks callbacks;
-  callbacks.on_progress = [&reporter](const PassProgress& p) { reporter.OnPass(p); };
-  double last_write_seconds = 0;
-  callbacks.on_checkpoint = [&](const MonodromyStateView& state) {
-    // Loop ends always write (that is when solutions are added). Mid-pass saves are throttled
-    // to one every few seconds, and to at most about 5% of the run's time when a save is slow
-    // (a state of a hundred thousand solutions takes seconds to write).
-    const bool loop_end = state.pending_loop == 0;
-    const auto now = std::chrono::steady_clock::now();
-    const double interval = std::max(3.0, 20.0 * last_write_seconds);
-    if (!loop_end && now - last_write < std::chrono::duration<double>(interval)) return;
-    std::string error;
-    if (!WriteCheckpoint(checkpoint_path, state, print, &error)) {
-      std::fprintf(stderr, "cannot write checkpoint %s: %s\n", checkpoint_path.c_str(),
-                   error.c_str());
-      NoteOutputWriteFailure();
-      failed_because = "stopped: the checkpoint " + checkpoint_path + " cannot be written";
-    }
-    last_write = std::chrono::steady_clock::now();
-    last_write_seconds = std::chrono::duration<double>(last_write - now).count();
-  };
-  callbacks.on_loop = [&](const LoopRecord& record, const SolutionSet& set) {
-    history.push_back(record);
-    const std::vector<LoopCounts> counts = Counts(history);
-    const std::vector<LoopEstimates> estimates = EstimateLoops(counts, estimator);
-    reporter.OnLoop(record, estimates.back(), set.orbit_size());
-    if (failed_because.empty()) {
-      failed_because = RunawayDiagnosis(history, set.num_points(), bezout_bound);
-    }
-    if (!failed_because.empty()) return false;
-    if (flags.coverage > 0) {
-      const Estimate& s = estimates.back().schnabel;
-      const bool covered =
-          s.available && static_cast<double>(record.known_after) >= flags.coverage * s.value;
-      coverage_hits = covered ? coverage_hits + 1 : 0;
-      if (coverage_hits >= 2) return false;
-    }
-    return true;
-  };
-
+  RunObserver observer(solver, flags, directory, resume);
+  const MonodromyCallbacks callbacks = observer.Callbacks();
   MonodromyRunResult result;
-  if (resume) {
-    result.summary = solver.Resume(*resume, callbacks, &InterruptFlag());
-  } else {
-    result.summary = solver.Solve(base, starts, callbacks, &InterruptFlag());
-  }
-  reporter.Finish();
-  if (!failed_because.empty() &&
-      result.summary.termination == MonodromyTermination::kStoppedByRule) {
-    // Not a result: a set that grows without bound, or of mostly failed paths, is noise; and
-    // a run whose checkpoint is lost cannot be resumed.
-    result.summary.termination = MonodromyTermination::kFailed;
-    result.summary.message = failed_because;
-    std::fprintf(stderr, "%s\n", failed_because.c_str());
-  }
-  // Final checkpoint, whatever ended the run.
-  {
-    std::string error;
-    MonodromyStateView state = solver.View();
-    state.elapsed_seconds = result.summary.wall_seconds;
-    if (result.summary.termination != MonodromyTermination::kFailed &&
-        !WriteCheckpoint(checkpoint_path, state, print, &error)) {
-      std::fprintf(stderr, "cannot write checkpoint %s: %s\n", checkpoint_path.c_str(),
-                   error.c_str());
-      NoteOutputWriteFailure();
-    }
-  }
-  result.estimates = EstimateLoops(Counts(result.summary.loops), estimator);
+  result.summary = resume ? solver.Resume(*resume, callbacks, &InterruptFlag())
+                          : solver.Solve(base, starts, callbacks, &InterruptFlag());
+  observer.Finish(solver, result);
   return result;
 }
 
-nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
-                                     const MonodromySolver& solver,
-                                     const MonodromyRunResult& result, const MonodromyFlags& flags,
-                                     const CertificationResult* certification) {
+namespace {
+
+// solutions.csv (with the Krawczyk columns when certificates ran), parameters.csv, loops.csv
+// and estimates.svg.
+void WriteSolutionFiles(const std::string& directory, const PolynomialSystem& system,
+                        const MonodromySolver& solver, const MonodromyRunResult& result,
+                        const MonodromyFlags& flags, const CertificationResult* certification) {
   const SolutionSet& set = solver.solutions();
   std::vector<std::int64_t> ids;
   std::vector<VectorXc> points;
-  ids.reserve(static_cast<std::size_t>(set.num_points()));
-  points.reserve(static_cast<std::size_t>(set.num_points()));
+  // solutions.csv lists points class by class; certificates are in point-index order.
+  std::vector<std::vector<std::string>> certified;
+  const bool with_certificates =
+      certification && certification->requested &&
+      certification->krawczyk.certificates.size() == static_cast<std::size_t>(set.num_points());
   for (int c = 0; c < set.num_classes(); ++c) {
     for (int p : set.class_points(c)) {
       ids.push_back(c);
       points.push_back(set.point(p));
+      if (!with_certificates) continue;
+      const SolutionCertificate& certificate =
+          certification->krawczyk.certificates[static_cast<std::size_t>(p)];
+      certified.push_back({certificate.certified ? "true" : "false", certificate.note});
     }
   }
-  if (certification && certification->requested &&
-      certification->krawczyk.certificates.size() == points.size()) {
-    // solutions.csv lists points class by class; certificates are in point-index order.
-    std::vector<std::vector<std::string>> certified;
-    const std::vector<std::string> extra_names = {"certified", "certificate_note"};
-    for (int c = 0; c < set.num_classes(); ++c) {
-      for (int p : set.class_points(c)) {
-        const SolutionCertificate& certificate =
-            certification->krawczyk.certificates[static_cast<std::size_t>(p)];
-        certified.push_back({certificate.certified ? "true" : "false", certificate.note});
-      }
-    }
-    WriteOutput(directory, "solutions.csv",
-                FormatPointsCsv("class", system.variables, ids, points, extra_names, certified));
-  } else {
-    WriteOutput(directory, "solutions.csv",
-                FormatPointsCsv("class", system.variables, ids, points));
-  }
+  const std::vector<std::string> extra_names = {"certified", "certificate_note"};
+  const std::string solutions =
+      with_certificates
+          ? FormatPointsCsv("class", system.variables, ids, points, extra_names, certified)
+          : FormatPointsCsv("class", system.variables, ids, points);
+  WriteOutput(directory, "solutions.csv", solutions);
   WriteOutput(directory, "parameters.csv",
               FormatParametersCsv(system.parameters, solver.base_parameters()));
   WriteOutput(directory, "loops.csv", FormatLoopsCsv(result.summary.loops, result.estimates));
-
   WriteOutput(directory, "estimates.svg",
               RenderRunEstimatesSvg(result.summary.loops, result.estimates, flags.window,
                                     set.orbit_size()));
+}
 
+// The monodromy part of summary.json: counts, termination and the last loop's estimates.
+nlohmann::json MonodromySummaryJson(const MonodromyRunResult& result, const MonodromyFlags& flags) {
   const MonodromySummary& s = result.summary;
   nlohmann::json summary;
   summary["solutions"] = s.points;
@@ -370,19 +403,30 @@ nlohmann::json WriteMonodromyOutputs(const std::string& directory, const Polynom
   summary["threads"] = s.threads;
   summary["wall_seconds"] = s.wall_seconds;
   nlohmann::json estimates = {{"window", flags.window}};
+  summary["estimated_solutions"] = nullptr;
   if (!result.estimates.empty()) {
     const LoopEstimates& last = result.estimates.back();
     estimates["lincoln_petersen"] = EstimateJson(last.lincoln_petersen);
     estimates["chapman"] = EstimateJson(last.chapman);
     estimates["schnabel"] = EstimateJson(last.schnabel);
     estimates["likelihood"] = EstimateJson(last.likelihood);
-    summary["estimated_solutions"] =
-        last.schnabel.available ? JsonNumber(last.schnabel.value * s.orbit_size) : nullptr;
-  } else {
-    summary["estimated_solutions"] = nullptr;
+    if (last.schnabel.available) {
+      summary["estimated_solutions"] = JsonNumber(last.schnabel.value * s.orbit_size);
+    }
   }
   summary["estimates"] = estimates;
   if (!s.message.empty()) summary["message"] = s.message;
+  return summary;
+}
+
+}  // namespace
+
+nlohmann::json WriteMonodromyOutputs(const std::string& directory, const PolynomialSystem& system,
+                                     const MonodromySolver& solver,
+                                     const MonodromyRunResult& result, const MonodromyFlags& flags,
+                                     const CertificationResult* certification) {
+  WriteSolutionFiles(directory, system, solver, result, flags, certification);
+  nlohmann::json summary = MonodromySummaryJson(result, flags);
   if (certification && certification->requested) {
     AddCertification(directory, *certification, summary);
   } else {
@@ -844,6 +888,56 @@ std::string PencilName(const PencilProbeReport& probe) {
   return "direction " + probe.direction + ", form " + probe.form;
 }
 
+// One probe's line on the terminal.
+void PrintProbe(const PencilProbeReport& report, std::size_t loops, int round) {
+  if (!report.reached) {
+    std::fprintf(stderr, "trace test (round %d): %s: no point of W' reached\n", round + 1,
+                 PencilName(report).c_str());
+  } else if (report.abandoned) {
+    std::fprintf(stderr,
+                 "trace test (round %d): %s: abandoned, W' has more than %lld points (%.1f s)\n",
+                 round + 1, PencilName(report).c_str(), static_cast<long long>(report.known),
+                 report.seconds);
+  } else {
+    std::fprintf(stderr,
+                 "trace test (round %d): %s: W' about %.0f [%.0f, %.0f] (%lld found in %zu "
+                 "loops, %.1f s), predicted test %.0f s\n",
+                 round + 1, PencilName(report).c_str(), report.estimate, report.low, report.high,
+                 static_cast<long long>(report.known), loops, report.seconds,
+                 report.predicted_seconds);
+  }
+}
+
+// The pencil the test will use, on the terminal.
+void PrintChosen(const PencilProbeReport& best, double budget, int round) {
+  char budget_text[40] = "none";
+  if (budget > 0) std::snprintf(budget_text, sizeof budget_text, "%.3g s", budget);
+  std::fprintf(stderr, "trace test (round %d): using %s (predicted %.0f s, budget %s)\n", round + 1,
+               PencilName(best).c_str(), best.predicted_seconds, budget_text);
+}
+
+// Why the cheapest pencil's test is not started: its predicted size and time against the
+// budget, and the budget that would do.
+std::string OverBudgetMessage(const PencilProbeReport& best, double budget) {
+  char line[400];
+  if (std::isfinite(best.predicted_seconds)) {
+    std::snprintf(line, sizeof line,
+                  "not started: the cheapest pencil (%s) predicts W' of about %.0f points and "
+                  "%.0f s (at least %.0f s), over the budget of %.3g s; rerun with "
+                  "--certify-budget %.0f or more",
+                  PencilName(best).c_str(), best.estimate, best.predicted_seconds,
+                  best.predicted_low_seconds, budget,
+                  std::ceil(1.5 * best.predicted_seconds / 60) * 60);
+  } else {
+    std::snprintf(line, sizeof line,
+                  "not started: the probes of the budget of %.3g s found too few points of W' "
+                  "to predict its size (the cheapest pencil, %s, needs at least %.3g s); rerun "
+                  "with a larger --certify-budget",
+                  budget, PencilName(best).c_str(), best.predicted_low_seconds);
+  }
+  return line;
+}
+
 // Probes the candidate pencils (certify's own, or the automatic ones) and picks the one whose
 // test is predicted cheapest; refuses when even the optimistic prediction exceeds the budget.
 PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base,
@@ -877,25 +971,7 @@ PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base
       PencilProbeReport report =
           ReportProbe(probe, direction, form, static_cast<std::int64_t>(points.size()));
       choice.paths += report.paths;
-      if (progress) {
-        if (!report.reached) {
-          std::fprintf(stderr, "trace test (round %d): %s: no point of W' reached\n", round + 1,
-                       PencilName(report).c_str());
-        } else if (report.abandoned) {
-          std::fprintf(stderr,
-                       "trace test (round %d): %s: abandoned, W' has more than %lld points (%.1f "
-                       "s)\n",
-                       round + 1, PencilName(report).c_str(), static_cast<long long>(report.known),
-                       report.seconds);
-        } else {
-          std::fprintf(stderr,
-                       "trace test (round %d): %s: W' about %.0f [%.0f, %.0f] (%lld found in %zu "
-                       "loops, %.1f s), predicted test %.0f s\n",
-                       round + 1, PencilName(report).c_str(), report.estimate, report.low,
-                       report.high, static_cast<long long>(report.known), probe.search.loops.size(),
-                       report.seconds, report.predicted_seconds);
-        }
-      }
+      if (progress) PrintProbe(report, probe.search.loops.size(), round);
       reports->push_back(report);
       const int index = static_cast<int>(reports->size()) - 1;
       if (report.reached &&
@@ -914,37 +990,98 @@ PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base
     return choice;
   }
   const PencilProbeReport& best = (*reports)[static_cast<std::size_t>(choice.chosen)];
-  char line[400];
   if (certify.budget > 0 && best.predicted_low_seconds > certify.budget - choice.seconds) {
-    if (std::isfinite(best.predicted_seconds)) {
-      std::snprintf(line, sizeof line,
-                    "not started: the cheapest pencil (%s) predicts W' of about %.0f points and "
-                    "%.0f s (at least %.0f s), over the budget of %.3g s; rerun with "
-                    "--certify-budget %.0f or more",
-                    PencilName(best).c_str(), best.estimate, best.predicted_seconds,
-                    best.predicted_low_seconds, certify.budget,
-                    std::ceil(1.5 * best.predicted_seconds / 60) * 60);
-    } else {
-      std::snprintf(line, sizeof line,
-                    "not started: the probes of the budget of %.3g s found too few points of W' "
-                    "to predict its size (the cheapest pencil, %s, needs at least %.3g s); "
-                    "rerun with a larger --certify-budget",
-                    certify.budget, PencilName(best).c_str(), best.predicted_low_seconds);
-    }
-    choice.message = line;
+    choice.message = OverBudgetMessage(best, certify.budget);
     choice.over_budget = true;
     choice.refused = choice.chosen;
     choice.chosen = -1;
     return choice;
   }
-  if (progress) {
-    char budget_text[40] = "none";
-    if (certify.budget > 0)
-      std::snprintf(budget_text, sizeof budget_text, "%.3g s", certify.budget);
-    std::fprintf(stderr, "trace test (round %d): using %s (predicted %.0f s, budget %s)\n",
-                 round + 1, PencilName(best).c_str(), best.predicted_seconds, budget_text);
-  }
+  if (progress) PrintChosen(best, certify.budget, round);
   return choice;
+}
+
+}  // namespace
+
+namespace {
+
+// Moves the set to a random complex point for the test (two tries), or leaves it at the task.
+void MoveForTraceTest(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                      const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
+                      int round, bool progress, CertificationResult* out) {
+  // A path of the move that fails would send the test to the task, whose nearly degenerate
+  // solutions the pencil loses: another random point is worth its one homotopy. (It does
+  // not help where the same start fails whatever the target: one of the 5754 six-pose
+  // Watt I points failed for three points in a row.)
+  constexpr int kMoveAttempts = 2;
+  for (int attempt = 0; attempt < kMoveAttempts && !out->moved; ++attempt) {
+    const VectorXc point =
+        RandomComplexPoint(base, flags,
+                           flags.seed * 1000 + static_cast<std::uint64_t>(round) +
+                               100000 * static_cast<std::uint64_t>(attempt),
+                           kTracePointStream);
+    MovedSet moved = MoveSolutionSet(system, symmetries, set, base, point, flags);
+    // The summary of the last attempt, with the paths and time of all of them.
+    const ParameterHomotopySummary before = out->move;
+    out->move = moved.summary;
+    out->move.paths += before.paths;
+    out->move.retracked += before.retracked;
+    out->move.detours += before.detours;
+    out->move.wall_seconds += before.wall_seconds;
+    if (moved.set_there) {
+      out->point = "random";
+      out->moved_parameters = point;
+      out->moved = std::move(moved.set_there);
+      if (progress) {
+        std::fprintf(stderr,
+                     "trace test (round %d): moved the set to a random complex point (%.3g s)\n",
+                     round + 1, moved.summary.wall_seconds);
+      }
+      continue;
+    }
+    out->move_message = moved.failure;
+    if (progress) {
+      std::fprintf(stderr,
+                   "trace test (round %d): moving the set to a random complex point failed "
+                   "(%s); %s\n",
+                   round + 1, out->move_message.c_str(),
+                   attempt + 1 < kMoveAttempts ? "trying another point" : "testing at the task");
+    }
+  }
+  if (out->moved) out->move_message.clear();
+}
+
+// The trace test's result when the probes chose no pencil (none reached W', or the cheapest
+// is over the budget).
+TraceTestResult NoPencilChosen(const PencilChoice& choice, std::size_t solutions,
+                               const std::vector<PencilProbeReport>& probes) {
+  TraceTestResult trace;
+  trace.performed = true;
+  trace.solutions = static_cast<std::int64_t>(solutions);
+  trace.status = choice.over_budget ? TraceTestStatus::kBudget : TraceTestStatus::kNoOtherStart;
+  trace.message = choice.message;
+  trace.paths_tracked = choice.paths;
+  if (choice.refused >= 0) {
+    const PencilProbeReport& best = probes[static_cast<std::size_t>(choice.refused)];
+    trace.direction = best.direction;
+    trace.form = best.form;
+  }
+  return trace;
+}
+
+// What a test that ran out of budget adds to its message: the size and time the probe and the
+// test's own rate predict.
+std::string BudgetPrediction(const TraceTestResult& trace, const PencilProbeReport& probe) {
+  char line[300];
+  const double rate =
+      static_cast<double>(trace.other_monodromy.paths_tracked) / std::max(trace.seconds, 1e-3);
+  const double estimate = std::max(probe.estimate, static_cast<double>(trace.other_solutions));
+  const double predicted = PredictedTestSeconds(estimate, trace.solutions, std::max(rate, 1.0));
+  std::snprintf(line, sizeof line,
+                "; the probe predicted W' of about %.0f points, a test of about %.0f s in all "
+                "(rerun with --certify-budget %.0f or more)",
+                estimate, predicted, std::ceil(1.5 * predicted / 60) * 60);
+  return line;
 }
 
 }  // namespace
@@ -967,47 +1104,7 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
   }
   out->point = "task";
   if (certify.point == "random") {
-    // A path of the move that fails would send the test to the task, whose nearly degenerate
-    // solutions the pencil loses: another random point is worth its one homotopy. (It does
-    // not help where the same start fails whatever the target: one of the 5754 six-pose
-    // Watt I points failed for three points in a row.)
-    constexpr int kMoveAttempts = 2;
-    for (int attempt = 0; attempt < kMoveAttempts && !out->moved; ++attempt) {
-      const VectorXc point =
-          RandomComplexPoint(base, flags,
-                             flags.seed * 1000 + static_cast<std::uint64_t>(round) +
-                                 100000 * static_cast<std::uint64_t>(attempt),
-                             kTracePointStream);
-      MovedSet moved = MoveSolutionSet(system, symmetries, set, base, point, flags);
-      // The summary of the last attempt, with the paths and time of all of them.
-      const ParameterHomotopySummary before = out->move;
-      out->move = moved.summary;
-      out->move.paths += before.paths;
-      out->move.retracked += before.retracked;
-      out->move.detours += before.detours;
-      out->move.wall_seconds += before.wall_seconds;
-      if (moved.set_there) {
-        out->point = "random";
-        out->moved_parameters = point;
-        out->moved = std::move(moved.set_there);
-        if (progress) {
-          std::fprintf(stderr,
-                       "trace test (round %d): moved the set to a random complex point (%.3g s)\n",
-                       round + 1, moved.summary.wall_seconds);
-        }
-      } else {
-        out->move_message = moved.failure;
-        if (progress) {
-          std::fprintf(
-              stderr,
-              "trace test (round %d): moving the set to a random complex point failed "
-              "(%s); %s\n",
-              round + 1, out->move_message.c_str(),
-              attempt + 1 < kMoveAttempts ? "trying another point" : "testing at the task");
-        }
-      }
-    }
-    if (out->moved) out->move_message.clear();
+    MoveForTraceTest(system, symmetries, set, base, flags, round, progress, out);
   }
   const SolutionSet& tested = out->moved ? *out->moved : set;
   std::vector<VectorXc> points;
@@ -1015,23 +1112,12 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
   std::vector<VectorXc> known_other;
   std::int64_t probe_paths = 0;
   if (certify.direction == kAutoPencil || certify.budget > 0) {
-    const PencilChoice choice = ChooseByProbes(system, out->moved_parameters, points, options,
-                                               certify, round, progress, &out->probes);
+    PencilChoice choice = ChooseByProbes(system, out->moved_parameters, points, options, certify,
+                                         round, progress, &out->probes);
     out->chosen_probe = choice.chosen;
     probe_paths = choice.paths;
     if (choice.chosen < 0) {
-      out->trace = {};
-      out->trace.performed = true;
-      out->trace.solutions = static_cast<std::int64_t>(points.size());
-      out->trace.status =
-          choice.over_budget ? TraceTestStatus::kBudget : TraceTestStatus::kNoOtherStart;
-      out->trace.message = choice.message;
-      out->trace.paths_tracked = probe_paths;
-      if (choice.refused >= 0) {
-        const PencilProbeReport& best = out->probes[static_cast<std::size_t>(choice.refused)];
-        out->trace.direction = best.direction;
-        out->trace.form = best.form;
-      }
+      out->trace = NoPencilChosen(choice, points.size(), out->probes);
       return;
     }
     options = choice.options;
@@ -1048,19 +1134,8 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
                             progress ? OtherSolutionsProgress() : MonodromyCallbacks{},
                             &InterruptFlag(), known_other);
   if (out->trace.status == TraceTestStatus::kBudget && out->chosen_probe >= 0) {
-    const PencilProbeReport& probe = out->probes[static_cast<std::size_t>(out->chosen_probe)];
-    char line[300];
-    const double rate = static_cast<double>(out->trace.other_monodromy.paths_tracked) /
-                        std::max(out->trace.seconds, 1e-3);
-    const double estimate =
-        std::max(probe.estimate, static_cast<double>(out->trace.other_solutions));
-    const double predicted =
-        PredictedTestSeconds(estimate, out->trace.solutions, std::max(rate, 1.0));
-    std::snprintf(line, sizeof line,
-                  "; the probe predicted W' of about %.0f points, a test of about %.0f s in all "
-                  "(rerun with --certify-budget %.0f or more)",
-                  estimate, predicted, std::ceil(1.5 * predicted / 60) * 60);
-    out->trace.message += line;
+    out->trace.message +=
+        BudgetPrediction(out->trace, out->probes[static_cast<std::size_t>(out->chosen_probe)]);
   }
   out->trace.paths_tracked +=
       out->move.paths + out->move.retracked + out->move.detours + probe_paths;
