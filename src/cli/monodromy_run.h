@@ -10,7 +10,7 @@
 #include "src/solver/monodromy.h"
 #include "src/solver/parameter_homotopy.h"
 #include "src/solver/system.h"
-#include "src/solver/trace_test.h"
+#include "src/solver/trace_certificate.h"
 #include "src/solver/tracker.h"
 
 #include <CLI/CLI.hpp>

@@ -6,7 +6,7 @@
 #include "src/mechanisms/mechanism_test_util.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/monodromy.h"
-#include "src/solver/trace_test.h"
+#include "src/solver/trace_certificate.h"
 #include "src/solver/tracker.h"
 
 #include "src/io/file_util.h"

@@ -1,4 +1,4 @@
-#include "src/solver/trace_test.h"
+#include "src/solver/trace_certificate.h"
 
 #include "src/core/random.h"
 #include "src/solver/start_pair.h"
