@@ -433,7 +433,7 @@ void RunLevenbergMarquardt(const RefineOptions& options, ceres::Problem& problem
   solver.logging_type = ceres::SILENT;
   ceres::Solver::Summary report;
   ceres::Solve(solver, &problem, &report);
-  summary.termination = ceres::TerminationTypeToString(report.termination_type);
+  summary.termination = RefineTerminationOf(report.termination_type);
   summary.message = report.message;
   summary.iterations = report.num_successful_steps + report.num_unsuccessful_steps;
   summary.num_parameters = report.num_parameters_reduced;
@@ -454,7 +454,7 @@ BurmesterDyadRefineResult RefineBurmesterDyad(const BurmesterDyad& initial,
   RefineSummary& summary = result.summary;
   std::string why;
   if (!options.Validate(&why) || !initial.ground.allFinite() || !initial.moving.allFinite()) {
-    summary.termination = "FAILURE";
+    summary.termination = RefineTermination::kFailure;
     summary.message = why.empty() ? "initial dyad is not finite" : "options: " + why;
     return result;
   }
@@ -682,7 +682,7 @@ BurmesterSynthesis SynthesizeBurmester(const std::vector<VectorXc>& solutions,
       const RefineSummary &u = refined[static_cast<std::size_t>(i)].summary,
                           &v = refined[static_cast<std::size_t>(j)].summary;
       c->refine_residual = std::max(u.max_residual, v.max_residual);
-      c->refine_status = u.converged() ? v.termination : u.termination;
+      c->refine_status = std::string(ToString(u.converged() ? v.termination : u.termination));
       synthesis.linkages.push_back(std::move(*c));
     }
   }

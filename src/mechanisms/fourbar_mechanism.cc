@@ -349,7 +349,7 @@ class FourBarPipeline {
   // not usable or repeats an earlier one.
   bool Fit(FourBarCandidate& candidate) {
     FourBarFitResult fit = FitFourBar(FitStart(candidate.linkage, task_), task_.points, fixed_);
-    const bool solved = fit.summary.termination != "FAILURE" &&
+    const bool solved = fit.summary.termination != RefineTermination::kFailure &&
                         fit.max_closure_error <= kMaxClosure * fit_extent_.radius;
     const std::string_view reason = DiscardReason(fit.linkage, solved, "not_fitted", fit_extent_);
     if (!reason.empty()) {
@@ -452,16 +452,16 @@ std::vector<std::string> LinkageRow(int candidate, int cognate_class, const Four
   const InputAnalysis& a = c.driven();
   const InputAnalysis& other = c.drive_bd ? c.input_ac : c.input_bd;
   const RefineSummary& refine = c.fit ? c.fit->summary : c.refine;
-  row.insert(
-      row.end(),
-      {FormatNumber(longest), FormatNumber(longest / shortest), FormatNumber(longest / task_span),
-       c.drive_bd ? "BD" : "AC", std::string(ToString(a.grashof)), Flag(a.defects.circuit),
-       Flag(a.defects.branch), Flag(a.defects.order),
-       FormatNumber(Degrees(a.transmission.min_angle)),
-       FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
-       DefectNames(other.defects),
-       FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error), refine.termination,
-       FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
+  row.insert(row.end(),
+             {FormatNumber(longest), FormatNumber(longest / shortest),
+              FormatNumber(longest / task_span), c.drive_bd ? "BD" : "AC",
+              std::string(ToString(a.grashof)), Flag(a.defects.circuit), Flag(a.defects.branch),
+              Flag(a.defects.order), FormatNumber(Degrees(a.transmission.min_angle)),
+              FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
+              DefectNames(other.defects),
+              FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error),
+              std::string(ToString(refine.termination)),
+              FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
   if (c.fit) {
     for (const double value : {m.P0.x(), m.P0.y(), c.fit->rms_error, c.fit->max_error}) {
       row.push_back(FormatNumber(value));

@@ -152,13 +152,13 @@ CsvTable LinkagesTable(const std::vector<Watt1Candidate>& kept, const std::vecto
     for (double length : MakeWatt1Linkage(c.refined.joints).lengths) {
       row.push_back(FormatNumber(length));
     }
-    row.insert(
-        row.end(),
-        {FormatNumber(c.longest_link()), FormatNumber(c.longest_link() / task_span),
-         std::string(ToString(c.grashof)), Flag(c.defects.circuit), Flag(c.defects.branch),
-         Flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
-         FormatNumber(Degrees(c.transmission.max_angle)), FormatNumber(c.task_error),
-         c.refined.summary.termination, FormatNumber(c.refined.summary.max_residual), c.certified});
+    row.insert(row.end(),
+               {FormatNumber(c.longest_link()), FormatNumber(c.longest_link() / task_span),
+                std::string(ToString(c.grashof)), Flag(c.defects.circuit), Flag(c.defects.branch),
+                Flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
+                FormatNumber(Degrees(c.transmission.max_angle)), FormatNumber(c.task_error),
+                std::string(ToString(c.refined.summary.termination)),
+                FormatNumber(c.refined.summary.max_residual), c.certified});
     if (report_cognate_b) {
       const auto cognate = Watt1Cognate(c.refined.joints);
       row.push_back(cognate ? FormatNumber((*cognate)[kJointB].x()) : "");

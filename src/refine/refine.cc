@@ -10,6 +10,39 @@
 #include <utility>
 
 namespace synth {
+
+std::string_view ToString(RefineTermination termination) {
+  switch (termination) {
+    case RefineTermination::kNotRun:
+      return "NOT_RUN";
+    case RefineTermination::kConvergence:
+      return "CONVERGENCE";
+    case RefineTermination::kNoConvergence:
+      return "NO_CONVERGENCE";
+    case RefineTermination::kFailure:
+      return "FAILURE";
+    case RefineTermination::kUserSuccess:
+      return "USER_SUCCESS";
+    case RefineTermination::kUserFailure:
+      return "USER_FAILURE";
+  }
+  return "FAILURE";
+}
+
+RefineTermination RefineTerminationOf(ceres::TerminationType type) {
+  switch (type) {
+    case ceres::CONVERGENCE:
+      return RefineTermination::kConvergence;
+    case ceres::NO_CONVERGENCE:
+      return RefineTermination::kNoConvergence;
+    case ceres::USER_SUCCESS:
+      return RefineTermination::kUserSuccess;
+    case ceres::USER_FAILURE:
+      return RefineTermination::kUserFailure;
+    default:
+      return RefineTermination::kFailure;
+  }
+}
 namespace {
 
 template <typename T>
@@ -107,7 +140,7 @@ bool AllFinite(std::span<const Eigen::Vector2d> points) {
 }
 
 void SetFailure(RefineSummary& summary, std::string message) {
-  summary.termination = "FAILURE";
+  summary.termination = RefineTermination::kFailure;
   summary.message = std::move(message);
 }
 
@@ -150,7 +183,7 @@ void Solve(const RefineOptions& options, ceres::Problem& problem, RefineSummary&
   solver.minimizer_progress_to_stdout = false;
   ceres::Solver::Summary result;
   ceres::Solve(solver, &problem, &result);
-  summary.termination = ceres::TerminationTypeToString(result.termination_type);
+  summary.termination = RefineTerminationOf(result.termination_type);
   summary.message = result.message;
   summary.iterations = result.num_successful_steps + result.num_unsuccessful_steps;
   summary.num_parameters = result.num_parameters_reduced;
@@ -319,14 +352,16 @@ bool FourBarFitOptions::Validate(std::string* why) const {
 }
 
 bool RefineSummary::converged() const {
-  return termination == "CONVERGENCE" || termination == "USER_SUCCESS";
+  return termination == RefineTermination::kConvergence ||
+         termination == RefineTermination::kUserSuccess;
 }
 
 std::string RefineSummary::BriefReport() const {
   std::ostringstream out;
-  out << "refine: " << termination << ", " << iterations << " iterations, " << num_parameters
-      << " parameters, " << num_residuals << " residuals, max residual " << initial_max_residual
-      << " -> " << max_residual << " (" << relative_residual << " relative), " << seconds << " s";
+  out << "refine: " << ToString(termination) << ", " << iterations << " iterations, "
+      << num_parameters << " parameters, " << num_residuals << " residuals, max residual "
+      << initial_max_residual << " -> " << max_residual << " (" << relative_residual
+      << " relative), " << seconds << " s";
   if (!message.empty()) out << "; " << message;
   return out.str();
 }
@@ -464,7 +499,7 @@ FourBarFitResult FitFourBar(const MadeUpFourBar& initial,
     if (result.stages == 1) summary.initial_cost = stage.initial_cost;
     summary.final_cost = stage.final_cost;
     summary.seconds += stage.seconds;
-    if (stage.termination == "FAILURE") break;
+    if (stage.termination == RefineTermination::kFailure) break;
   }
   measure(&errors, &max_closure);
 

@@ -52,6 +52,8 @@
 // of six-bar linkages as constrained planar 3R chains", Mech. Mach. Theory 43(2), 2008.
 #pragma once
 
+#include <ceres/types.h>
+
 #include "src/core/types.h"
 #include "src/mechanisms/fourbar.h"
 #include "src/mechanisms/watt1.h"
@@ -62,6 +64,7 @@
 #include <limits>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace synth {
@@ -99,10 +102,26 @@ struct FourBarFitOptions {
   bool Validate(std::string* why) const;
 };
 
+// How a refinement ended: Ceres' termination types, kFailure also for bad input or options,
+// kNotRun before a solve.
+enum class RefineTermination {
+  kNotRun,
+  kConvergence,    // a tolerance was met
+  kNoConvergence,  // the iteration limit was reached first
+  kFailure,
+  kUserSuccess,
+  kUserFailure,
+};
+
+// "NOT_RUN", "CONVERGENCE", "NO_CONVERGENCE", "FAILURE", "USER_SUCCESS", "USER_FAILURE" (the
+// refine_status column of linkages.csv).
+std::string_view ToString(RefineTermination termination);
+
+// The termination of a Ceres solve.
+RefineTermination RefineTerminationOf(ceres::TerminationType type);
+
 struct RefineSummary {
-  // ceres::TerminationTypeToString of the solve ("CONVERGENCE", "NO_CONVERGENCE", "FAILURE",
-  // ...), "FAILURE" for bad input or options (see message), "NOT_RUN" before a solve.
-  std::string termination = "NOT_RUN";
+  RefineTermination termination = RefineTermination::kNotRun;
   std::string message;
   int iterations = 0;      // Levenberg–Marquardt steps, successful and unsuccessful
   int num_parameters = 0;  // free real unknowns

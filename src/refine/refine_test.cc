@@ -96,7 +96,7 @@ TEST(RefineFourBar, ReportsBadInputAsAFailure) {
   const std::vector<Complex> rotations(3, Complex(1.0));
   const FourBarRefineResult result =
       RefineFourBar(m, {m.P0, m.P0 + Eigen::Vector2d(0.1, 0)}, {}, {}, rotations);
-  EXPECT_EQ(result.summary.termination, "FAILURE");
+  EXPECT_EQ(result.summary.termination, RefineTermination::kFailure);
   EXPECT_NE(result.summary.message.find("initial rotations"), std::string::npos);
   EXPECT_FALSE(result.summary.converged());
 }
@@ -308,7 +308,7 @@ TEST(RefineWatt1, ReportsAMissingRotationEntryAsAFailure) {
   ASSERT_EQ(motion.poses.size(), 3u);
   const std::vector<Watt1Rotations> too_few(motion.rotations.begin(), motion.rotations.end() - 1);
   const Watt1RefineResult result = RefineWatt1(joints, motion.poses, {}, too_few);
-  EXPECT_EQ(result.summary.termination, "FAILURE");
+  EXPECT_EQ(result.summary.termination, RefineTermination::kFailure);
   EXPECT_NE(result.summary.message.find("rotation"), std::string::npos);
 }
 
