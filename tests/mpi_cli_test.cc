@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -89,13 +91,21 @@ TEST_F(MpiRun, TwoRanksFindTheSevenPointFourBarsOfTheThreadedRunAndResume) {
   const CommandResult threaded =
       RunSynth("fourbar " + task + common + (dir / "threads").string() + " --threads 2");
   ASSERT_EQ(threaded.exit_code, 0) << threaded.output;
-  // The MPI run stops after 3 loops and is resumed over MPI.
+  // The MPI run is stopped by its time limit (it needs about a second; a run that finished
+  // first is said so) and resumed over MPI, which must then do the remaining loops.
   const fs::path mpi_dir = dir / "mpi";
   CommandResult mpi = RunSynthWith(launcher_, "fourbar " + task + common + mpi_dir.string() +
-                                                  " --threads 1 --mpi --time-limit 0.5");
+                                                  " --threads 1 --mpi --time-limit 0.2");
   ASSERT_TRUE(mpi.exit_code == 0) << mpi.output;
+  const nlohmann::json stopped = nlohmann::json::parse(Read(mpi_dir / "summary.json"));
   mpi = RunSynthWith(launcher_, "resume " + mpi_dir.string() + " --mpi --quiet");
   ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
+  const nlohmann::json resumed = nlohmann::json::parse(Read(mpi_dir / "summary.json"));
+  if (stopped["termination"] == "time_limit") {
+    EXPECT_GT(resumed["loops"].get<int>(), stopped["loops"].get<int>());
+  } else {
+    std::printf("note: the first MPI run finished within its time limit; resume had no work\n");
+  }
   EXPECT_NE(Read(mpi_dir / "summary.json").find("\"solutions\": 486"), std::string::npos)
       << Read(mpi_dir / "summary.json");
   EXPECT_EQ(Read(mpi_dir / "solutions.csv"), Read(dir / "threads" / "solutions.csv"));

@@ -70,26 +70,28 @@ TEST(Watt1Command, SixPosesWriteTheCognatePivotColumnsAndTheLoopLog) {
 
 TEST(Watt1Command, SevenPosesRunModuloTheCognateAndResume) {
   const fs::path out = TempDir("seven") / "out";
+  // Stopped by its time limit long before the ~34,900 solutions, so the resumed run has work.
   const CommandResult run = RunSynth("watt1 " + TaskPath("watt1-seven-poses.yaml") +
-                                     " --quiet --seed 2 --target-count 20 --out " + out.string());
+                                     " --quiet --seed 2 --time-limit 1 --out " + out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json first = ReadSummary(out);
+  EXPECT_EQ(first["termination"], "time_limit");
   EXPECT_EQ(first["variant"], "seven_poses_pivot_a");
   EXPECT_EQ(first["orbit_size"], 2);
   const int classes = first["solution_classes"].get<int>();
-  EXPECT_GE(first["solutions"].get<int>(), 20);  // the target counts points
+  EXPECT_GT(classes, 0);
   EXPECT_EQ(first["solutions"].get<int>(), 2 * classes);
   const Expected<CsvTable> linkages = ReadCsvFile((out / "linkages.csv").string());
   ASSERT_TRUE(linkages.has_value());
   EXPECT_LT(linkages->Column("cognate_B_x"), 0);  // Ω is a symmetry here: cognates are rows
 
-  // Resume continues from the checkpoint with a new stopping rule and keeps what was found.
-  const CommandResult resumed =
-      RunSynth("resume " + out.string() + " --quiet --time-limit 1");
+  // Resume continues from the checkpoint: it runs more loops and keeps what was found.
+  const CommandResult resumed = RunSynth("resume " + out.string() + " --quiet --time-limit 3");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   const nlohmann::json second = ReadSummary(out);
+  EXPECT_GT(second["loops"].get<int>(), first["loops"].get<int>());
   EXPECT_GE(second["solution_classes"].get<int>(), classes);
-  EXPECT_GE(second["loops"].get<int>(), first["loops"].get<int>());
+  EXPECT_EQ(second["solutions"].get<int>(), 2 * second["solution_classes"].get<int>());
 }
 
 }  // namespace
