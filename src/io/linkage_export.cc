@@ -1,4 +1,5 @@
 #include "src/io/linkage_export.h"
+#include "src/core/angles.h"
 
 #include "src/analysis/motion.h"
 #include "src/io/csv.h"
@@ -46,7 +47,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kDegreesPerRadian = 180.0 / std::numbers::pi;
+constexpr double kDegreesPerRadian = Degrees(1.0);
 
 Error FileError(const std::string& file, int line, const std::string& message) {
   Error error;

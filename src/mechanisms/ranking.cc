@@ -8,8 +8,6 @@
 
 namespace synth {
 
-double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
-
 double TransmissionMarginDeg(const TransmissionAngleRange& range) {
   return std::min(Degrees(range.min_angle), 180.0 - Degrees(range.max_angle));
 }

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "src/analysis/linkage_analysis.h"
+#include "src/core/angles.h"
 
 #include <Eigen/Core>
 
@@ -12,8 +13,6 @@
 #include <vector>
 
 namespace synth {
-
-double Degrees(double radians);
 
 // The transmission angle's closest approach to 0° or 180°, min(μ_min, 180° − μ_max).
 double TransmissionMarginDeg(const TransmissionAngleRange& range);

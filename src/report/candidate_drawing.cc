@@ -1,4 +1,5 @@
 #include "src/report/candidate_drawing.h"
+#include "src/core/angles.h"
 
 #include "src/analysis/linkage_analysis.h"
 #include "src/io/file_util.h"
@@ -16,8 +17,6 @@
 
 namespace synth {
 namespace {
-
-double Degrees(double radians) { return radians * 180.0 / std::numbers::pi; }
 
 std::string OneDecimal(double value) {
   char buffer[32];

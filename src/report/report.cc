@@ -1,4 +1,5 @@
 #include "src/report/report.h"
+#include "src/core/angles.h"
 
 #include "src/io/file_util.h"
 #include "src/io/linkage_svg.h"
@@ -64,7 +65,7 @@ Json MotionData(const CandidatePicture& picture) {
   }
   c["frames"] = std::move(frames);
   Json angles = Json::array();
-  for (double a : picture.input_angles) angles.push_back(Rounded(a * 180.0 / std::numbers::pi));
+  for (double a : picture.input_angles) angles.push_back(Rounded(Degrees(a)));
   c["angles"] = std::move(angles);
   c["task_frames"] = d.motion_task_frames;
   std::vector<Eigen::Vector2d> tasks = d.task_points;
