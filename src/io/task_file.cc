@@ -1,5 +1,7 @@
 #include "src/io/task_file.h"
 
+#include "src/io/candidate_filter.h"
+
 #include "src/core/check.h"
 
 #include "src/core/input_limits.h"
@@ -453,8 +455,8 @@ class Watt1TaskReader : TaskReader {
 
   Expected<Watt1Task> Read() {
     if (!Load("mechanism and poses")) return Fail(errors_);
-    CheckKeys(root_, "", {"mechanism", "units", "angles", "poses", "fixed_pivots"},
-              "mechanism, units, angles, poses, fixed_pivots");
+    CheckKeys(root_, "", {"mechanism", "units", "angles", "poses", "fixed_pivots", "filters"},
+              "mechanism, units, angles, poses, fixed_pivots, filters");
     CheckMechanism("watt1");
     task_.units = ReadUnits();
     if (const YAML::Node angles = root_["angles"]) {
@@ -469,11 +471,35 @@ class Watt1TaskReader : TaskReader {
     ReadPivots(&task_.pivot_a, &task_.pivot_b);
     CheckPivotsDistinct(task_.pivot_a, task_.pivot_b);
     CheckCounts();
+    ReadFilters(root_["filters"]);
     if (!errors_.empty()) return Fail(errors_);
     return task_;
   }
 
  private:
+  void ReadFilters(const YAML::Node& node) {
+    if (!node) return;
+    if (!node.IsSequence()) {
+      AddError(node, "filters", "expected a list of COLUMN OP VALUE (e.g. longest_link < 200)");
+      return;
+    }
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string key = "filters[" + std::to_string(i) + "]";
+      const YAML::Node entry = node[i];
+      const Expected<RowFilter> filter = entry.IsScalar()
+                                             ? ParseRowFilter(entry.as<std::string>())
+                                             : Expected<RowFilter>(std::unexpected(ErrorList{{}}));
+      if (!filter) {
+        AddError(entry, key,
+                 "expected COLUMN OP VALUE with OP one of < <= > >= = != (e.g. "
+                 "longest_link < 200)");
+        continue;
+      }
+      const YAML::Mark mark = entry.Mark();
+      task_.filters.push_back({entry.as<std::string>(), mark.line + 1, mark.column + 1});
+    }
+  }
+
   void ReadPoses(const YAML::Node& node) {
     if (!node) {
       errors_.push_back({path_, 1, 1, "poses", "missing (expected a list of {x, y, theta})"});

@@ -117,6 +117,9 @@ Expected<FourBarTask> ParseFourBarTask(std::string_view yaml_text, const std::st
 //     - {x: 0.0, y: 0.0, theta: 0}
 //   fixed_pivots:          # 6 poses: A and B; 7: A or B; 8: none
 //     A: [-40.0, -10.0]
+//   filters:               # optional: COLUMN OP VALUE over linkages.csv, as --filter
+//     - longest_link < 200
+//     - grashof_ACDB = crank_rocker
 struct Watt1Task {
   std::string path;
   std::string units;
@@ -124,6 +127,14 @@ struct Watt1Task {
   std::vector<Pose2> poses;  // angles in radians, whatever the file's unit
   std::optional<Eigen::Vector2d> pivot_a;
   std::optional<Eigen::Vector2d> pivot_b;
+  // `filters:` entries (src/io/candidate_filter.h syntax, checked), with where they stand so
+  // that an unknown column can be named at its line.
+  struct Filter {
+    std::string expression;
+    int line = 0;
+    int column = 0;
+  };
+  std::vector<Filter> filters;
 };
 
 Expected<Watt1Task> ReadWatt1Task(const std::string& path);

@@ -397,3 +397,28 @@ TEST(TaskFileLimits, RefusesDeepNestingAndTooManyPoints) {
 
 }  // namespace
 }  // namespace synth
+
+namespace synth {
+namespace {
+
+TEST(Watt1Task, ReadsFiltersWithTheirLinesAndRefusesMalformedOnes) {
+  const std::string text = std::string(kSixPoses) +
+                           "filters:\n"
+                           "  - longest_link < 200\n"
+                           "  - grashof_ACDB = crank_rocker\n";
+  Expected<Watt1Task> task = ParseWatt1Task(text, "w.yaml");
+  ASSERT_TRUE(task.has_value()) << ToString(task.error());
+  ASSERT_EQ(task->filters.size(), 2u);
+  EXPECT_EQ(task->filters[0].expression, "longest_link < 200");
+  EXPECT_EQ(task->filters[0].line, 14);
+  EXPECT_EQ(task->filters[1].line, 15);
+  const std::string bad = std::string(kSixPoses) + "filters:\n  - longest_link\n";
+  Expected<Watt1Task> refused = ParseWatt1Task(bad, "w.yaml");
+  ASSERT_FALSE(refused.has_value());
+  EXPECT_EQ(ToString(refused.error()).rfind("w.yaml:14:5: filters[0]: expected COLUMN OP VALUE", 0),
+            0u)
+      << ToString(refused.error());
+}
+
+}  // namespace
+}  // namespace synth

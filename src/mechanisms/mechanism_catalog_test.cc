@@ -115,3 +115,23 @@ TEST(FourBarMechanism, TablesDoNotDependOnTheSeed) {
 
 }  // namespace
 }  // namespace synth
+
+namespace synth {
+namespace {
+
+TEST(Watt1Mechanism, ATaskFilterOnAColumnLinkagesCsvLacksIsNamedAtItsLine) {
+  const Mechanism& watt1 = *FindMechanism("watt1");
+  const std::string path = std::string(SYNTH_SOURCE_DIR) + "/tasks/watt1-six-poses.yaml";
+  Expected<std::string> text = ReadTextFile(path);
+  ASSERT_TRUE(text.has_value());
+  const std::string lines_before = std::to_string(std::count(text->begin(), text->end(), '\n') +
+                                                  2);  // the line of the filter below
+  const auto task = watt1.ParseTask(*text + "filters:\n  - footprint < 3\n", path);
+  ASSERT_FALSE(task.has_value());
+  EXPECT_EQ(ToString(task.error()),
+            path + ":" + lines_before + ":5: filters[0]: no column 'footprint' in linkages.csv");
+  EXPECT_TRUE(watt1.ParseTask(*text + "filters:\n  - longest_link < 3\n", path).has_value());
+}
+
+}  // namespace
+}  // namespace synth

@@ -8,6 +8,8 @@
 // six-bar are distinct six-bars and share a cognate_class.
 #include "src/analysis/linkage_analysis.h"
 #include "src/analysis/motion.h"
+#include "src/core/check.h"
+#include "src/io/candidate_filter.h"
 #include "src/io/csv.h"
 #include "src/io/task_file.h"
 #include "src/mechanisms/mechanism.h"
@@ -16,6 +18,7 @@
 #include "src/refine/refine.h"
 #include "src/report/candidate_drawing.h"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
@@ -190,6 +193,23 @@ CsvTable ConfigurationsTable(const std::vector<Watt1Candidate>& kept) {
   return configurations;
 }
 
+// The task's `filters:` applied to the tables (as --filter); the number of rows removed.
+int ApplyTaskFilters(const Watt1Task& task, std::vector<OutputTable>& tables) {
+  if (task.filters.empty()) return 0;
+  CandidateSelection selection;
+  for (const Watt1Task::Filter& f : task.filters) {
+    selection.filters.push_back(*ParseRowFilter(f.expression));
+  }
+  std::vector<CandidateTable> candidate_tables;
+  for (OutputTable& t : tables) candidate_tables.push_back({t.file_name, std::move(t.table)});
+  Expected<CandidateSelectionResult> selected =
+      SelectCandidates(std::move(candidate_tables), selection);
+  SYNTH_CHECK(selected.has_value(), "ApplyTaskFilters", "columns were checked by ParseTask");
+  tables.clear();
+  for (CandidateTable& t : selected->tables) tables.push_back({t.file_name, std::move(t.table)});
+  return selected->removed;
+}
+
 class Watt1MechanismImpl final : public Mechanism {
  public:
   std::string_view name() const override { return "watt1"; }
@@ -203,6 +223,18 @@ class Watt1MechanismImpl final : public Mechanism {
                                                            const std::string& path) const override {
     Expected<Watt1Task> task = ParseWatt1Task(text, path);
     if (!task) return std::unexpected(task.error());
+    const std::vector<std::string> columns =
+        LinkageHeader(VariantOf(*task) == Watt1Variant::kSixPosesPivotsAB);
+    ErrorList unknown;
+    for (std::size_t i = 0; i < task->filters.size(); ++i) {
+      const Watt1Task::Filter& f = task->filters[i];
+      const std::string column = ParseRowFilter(f.expression)->column;
+      if (std::find(columns.begin(), columns.end(), column) == columns.end()) {
+        unknown.push_back({path, f.line, f.column, "filters[" + std::to_string(i) + "]",
+                           "no column '" + column + "' in linkages.csv"});
+      }
+    }
+    if (!unknown.empty()) return std::unexpected(std::move(unknown));
     auto data = std::make_unique<Watt1TaskData>();
     data->task = std::move(*task);
     return std::unique_ptr<const MechanismTask>(std::move(data));
@@ -257,9 +289,17 @@ class Watt1MechanismImpl final : public Mechanism {
     const bool report_cognate_b = VariantOf(task) == Watt1Variant::kSixPosesPivotsAB;
     result.tables = {{"linkages.csv", LinkagesTable(kept, classes, report_cognate_b, span)},
                      {"configurations.csv", ConfigurationsTable(kept)}};
+    const int filtered = ApplyTaskFilters(task, result.tables);
+    const CsvTable& rows = result.tables.front().table;
     int defect_free = 0;
-    for (const Watt1Candidate& c : kept) defect_free += c.defect_free() ? 1 : 0;
-    result.candidates = static_cast<int>(kept.size());
+    for (const auto& row : rows.rows) {
+      bool any = false;
+      for (const char* flag : {"circuit_defect", "branch_defect", "order_defect"}) {
+        any = any || row[static_cast<std::size_t>(rows.Column(flag))] == "true";
+      }
+      defect_free += any ? 0 : 1;
+    }
+    result.candidates = static_cast<int>(rows.rows.size());
     result.summary = {
         {"variant", std::string(ToString(VariantOf(task)))},
         {"units", task.units.empty() ? nlohmann::json(nullptr) : nlohmann::json(task.units)},
@@ -268,10 +308,12 @@ class Watt1MechanismImpl final : public Mechanism {
         {"linkages", result.candidates},
         {"defect_free", defect_free},
         {"degenerate", counts.degenerate},
-        {"discarded", counts.discarded}};
+        {"discarded", counts.discarded},
+        {"filtered", {{"filters", filtered}}}};
     result.report = std::to_string(counts.real_solutions) + " real solutions, " +
-                    std::to_string(kept.size()) + " six-bars (" + std::to_string(defect_free) +
-                    " with a defect-free four-bar loop)";
+                    std::to_string(result.candidates) + " six-bars (" +
+                    std::to_string(defect_free) + " with a defect-free four-bar loop)" +
+                    (task.filters.empty() ? "" : ", " + std::to_string(filtered) + " filtered out");
     return result;
   }
 
