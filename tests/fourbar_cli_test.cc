@@ -131,7 +131,7 @@ CsvTable ExpectConsistentOutputs(const fs::path& out, const std::vector<Eigen::V
   if (!linkages) return {};
   EXPECT_EQ(JoinedHeader(*linkages),
             "candidate,cognate_class,A_x,A_y,B_x,B_y,C_x,C_y,D_x,D_y,len_AC,len_BD,len_CD,"
-            "len_CP,len_DP,len_AB,longest_link,link_ratio,size_ratio,input_link,grashof,"
+            "len_CP,len_DP,len_AB,longest_link,link_ratio,size_ratio,footprint,input_link,grashof,"
             "circuit_defect,branch_defect,order_defect,transmission_min_deg,"
             "transmission_max_deg,grashof_other_input,defects_other_input,task_error,"
             "refine_status,refine_residual,certified");

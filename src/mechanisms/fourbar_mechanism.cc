@@ -12,6 +12,7 @@
 // sorted by the ranking and then by their rounded joint coordinates, and cognate classes are
 // numbered in the order of their first row.
 #include "src/analysis/linkage_analysis.h"
+#include "src/analysis/motion.h"
 #include "src/core/check.h"
 #include "src/io/csv.h"
 #include "src/io/task_file.h"
@@ -168,6 +169,7 @@ struct FourBarCandidate {
   MadeUpFourBar linkage;
   RefineSummary refine;
   std::optional<FourBarFitResult> fit;  // with fit: least_squares
+  double footprint = 0;                 // FootprintOf the circuit of configuration 0
   InputAnalysis input_ac;               // AC drives
   InputAnalysis input_bd;               // BD drives
   bool drive_bd = false;                // the ranking takes BD as the input (input_link)
@@ -376,6 +378,10 @@ class FourBarPipeline {
     c.input_ac = Analyse(c.linkage, task_.points);
     c.input_bd = Analyse(Relabelled(c.linkage), task_.points);
     c.drive_bd = c.input_bd.input_turns_fully() && !c.input_ac.input_turns_fully();
+    const LinkageMotion motion = SampleFourBarMotion(c.linkage, {c.linkage.P0});
+    std::vector<std::vector<Eigen::Vector2d>> frames;
+    for (const MotionFrame& frame : motion.circuits.front().frames) frames.push_back(frame.joints);
+    c.footprint = FootprintOf(frames);
   }
 
   const FourBarTask& task_;
@@ -414,6 +420,7 @@ std::vector<std::string> LinkageHeader(bool fitting) {
                                       "longest_link",
                                       "link_ratio",
                                       "size_ratio",
+                                      "footprint",
                                       "input_link",
                                       "grashof",
                                       "circuit_defect",
@@ -452,16 +459,17 @@ std::vector<std::string> LinkageRow(int candidate, int cognate_class, const Four
   const InputAnalysis& a = c.driven();
   const InputAnalysis& other = c.drive_bd ? c.input_ac : c.input_bd;
   const RefineSummary& refine = c.fit ? c.fit->summary : c.refine;
-  row.insert(row.end(),
-             {FormatNumber(longest), FormatNumber(longest / shortest),
-              FormatNumber(longest / task_span), c.drive_bd ? "BD" : "AC",
-              std::string(ToString(a.grashof)), Flag(a.defects.circuit), Flag(a.defects.branch),
-              Flag(a.defects.order), FormatNumber(Degrees(a.transmission.min_angle)),
-              FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
-              DefectNames(other.defects),
-              FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error),
-              std::string(ToString(refine.termination)),
-              FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
+  row.insert(
+      row.end(),
+      {FormatNumber(longest), FormatNumber(longest / shortest), FormatNumber(longest / task_span),
+       FormatNumber(c.footprint), c.drive_bd ? "BD" : "AC", std::string(ToString(a.grashof)),
+       Flag(a.defects.circuit), Flag(a.defects.branch), Flag(a.defects.order),
+       FormatNumber(Degrees(a.transmission.min_angle)),
+       FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
+       DefectNames(other.defects),
+       FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error),
+       std::string(ToString(refine.termination)),
+       FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
   if (c.fit) {
     for (const double value : {m.P0.x(), m.P0.y(), c.fit->rms_error, c.fit->max_error}) {
       row.push_back(FormatNumber(value));

@@ -126,10 +126,10 @@ TEST(Watt1Mechanism, ATaskFilterOnAColumnLinkagesCsvLacksIsNamedAtItsLine) {
   ASSERT_TRUE(text.has_value());
   const std::string lines_before = std::to_string(std::count(text->begin(), text->end(), '\n') +
                                                   2);  // the line of the filter below
-  const auto task = watt1.ParseTask(*text + "filters:\n  - footprint < 3\n", path);
+  const auto task = watt1.ParseTask(*text + "filters:\n  - sweep < 3\n", path);
   ASSERT_FALSE(task.has_value());
   EXPECT_EQ(ToString(task.error()),
-            path + ":" + lines_before + ":5: filters[0]: no column 'footprint' in linkages.csv");
+            path + ":" + lines_before + ":5: filters[0]: no column 'sweep' in linkages.csv");
   EXPECT_TRUE(watt1.ParseTask(*text + "filters:\n  - longest_link < 3\n", path).has_value());
 }
 

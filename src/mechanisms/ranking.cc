@@ -35,6 +35,18 @@ long long Quantized(double value, double quantum) {
 
 }  // namespace
 
+double FootprintOf(const std::vector<std::vector<Eigen::Vector2d>>& frames) {
+  Eigen::Vector2d low = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d high = -low;
+  for (const auto& joints : frames) {
+    for (const Eigen::Vector2d& joint : joints) {
+      low = low.cwiseMin(joint);
+      high = high.cwiseMax(joint);
+    }
+  }
+  return (high.array() >= low.array()).all() ? (high - low).prod() : 0.0;
+}
+
 bool CoordinatesBefore(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
   const double quantum = 1e-9 * std::max({1.0, a.norm(), b.norm()});
   return std::tuple(Quantized(a.x(), quantum), Quantized(a.y(), quantum)) <

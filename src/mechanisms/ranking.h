@@ -25,6 +25,10 @@ struct TaskExtent {
 
 TaskExtent ExtentOf(const std::vector<Eigen::Vector2d>& points);
 
+// The area of the bounding box of every joint of every frame of a circuit: the room the
+// linkage sweeps as it moves (0 without frames).
+double FootprintOf(const std::vector<std::vector<Eigen::Vector2d>>& frames);
+
 // a before b by x, then y, compared after rounding to 1e-9 relative to their size.
 bool CoordinatesBefore(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
 

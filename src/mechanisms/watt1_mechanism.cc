@@ -49,6 +49,7 @@ struct Watt1Candidate {
   FourBarDefects defects;                       // of that loop, driven through F's task points
   double task_error = 0;                        // largest loop-closure residual over the poses
   std::string certified;  // linkages.csv's `certified` (CandidateOptions::CertifiedColumn)
+  double footprint = 0;   // FootprintOf the motion over the tasks' crank range
 
   bool defect_free() const { return !defects.circuit && !defects.branch && !defects.order; }
   double longest_link() const {
@@ -116,6 +117,10 @@ std::optional<Watt1Candidate> ConsiderWatt1(const Watt1Task& task, int c, const 
   for (const auto& at : JointsAtPoses(candidate.refined)) f_points.push_back(at[kJointF]);
   candidate.defects = FindFourBarDefects(loop, f_points);
   candidate.task_error = candidate.refined.summary.max_residual;
+  const LinkageMotion motion = SampleWatt1Motion(JointsAtPoses(candidate.refined), task.poses);
+  std::vector<std::vector<Eigen::Vector2d>> frames;
+  for (const MotionFrame& frame : motion.circuits.front().frames) frames.push_back(frame.joints);
+  candidate.footprint = FootprintOf(frames);
   return candidate;
 }
 
@@ -129,9 +134,9 @@ std::vector<std::string> LinkageHeader(bool report_cognate_b) {
   }
   for (const char* name : kWatt1LengthNames) header.emplace_back(name);
   for (const char* name :
-       {"longest_link", "size_ratio", "grashof_ACDB", "circuit_defect", "branch_defect",
-        "order_defect", "transmission_min_deg", "transmission_max_deg", "task_error",
-        "refine_status", "refine_residual", "certified"}) {
+       {"longest_link", "size_ratio", "footprint", "grashof_ACDB", "circuit_defect",
+        "branch_defect", "order_defect", "transmission_min_deg", "transmission_max_deg",
+        "task_error", "refine_status", "refine_residual", "certified"}) {
     header.emplace_back(name);
   }
   if (report_cognate_b) {
@@ -157,8 +162,9 @@ CsvTable LinkagesTable(const std::vector<Watt1Candidate>& kept, const std::vecto
     }
     row.insert(row.end(),
                {FormatNumber(c.longest_link()), FormatNumber(c.longest_link() / task_span),
-                std::string(ToString(c.grashof)), Flag(c.defects.circuit), Flag(c.defects.branch),
-                Flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
+                FormatNumber(c.footprint), std::string(ToString(c.grashof)),
+                Flag(c.defects.circuit), Flag(c.defects.branch), Flag(c.defects.order),
+                FormatNumber(Degrees(c.transmission.min_angle)),
                 FormatNumber(Degrees(c.transmission.max_angle)), FormatNumber(c.task_error),
                 std::string(ToString(c.refined.summary.termination)),
                 FormatNumber(c.refined.summary.max_residual), c.certified});
