@@ -7,6 +7,10 @@ function(synth_add_library)
   target_include_directories(synth_${ARG_NAME} PUBLIC ${PROJECT_SOURCE_DIR})
   target_link_libraries(synth_${ARG_NAME} PUBLIC ${ARG_DEPS})
   target_compile_options(synth_${ARG_NAME} PRIVATE -Wall -Wextra -Wpedantic -Wno-restrict)
+  # Position-independent so that the Python module (python/) can link the libraries into a
+  # shared object; without semantic interposition GCC still inlines across functions as in -fPIE.
+  set_target_properties(synth_${ARG_NAME} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(synth_${ARG_NAME} PRIVATE -fno-semantic-interposition)
 endfunction()
 
 # synth_add_test(NAME name SRCS ... DEPS ... [LABELS ...])

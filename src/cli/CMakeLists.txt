@@ -2,7 +2,7 @@ synth_add_library(NAME cli_commands
   SRCS run_support.cc monodromy_run.cc track_command.cc solve_command.cc target_run.cc
        estimate_command.cc
        fourbar_command.cc watt1_command.cc mechanism_run.cc certify_command.cc draw_command.cc
-       certificate_scope.cc
+       certificate_scope.cc app.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanisms synth_refine
        synth_analysis)
 if(CLI11_FOUND)
@@ -13,7 +13,7 @@ endif()
 
 add_executable(synth main.cc)
 target_link_libraries(synth PRIVATE synth_cli_commands)
-target_compile_definitions(synth PRIVATE SYNTH_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(app.cc PROPERTIES COMPILE_DEFINITIONS SYNTH_VERSION="${PROJECT_VERSION}")
 # The executable lives at build/synth.
 set_target_properties(synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
