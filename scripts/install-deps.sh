@@ -7,6 +7,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev libceres-dev
   libopenmpi-dev openmpi-bin
+  python3-dev pybind11-dev python3-numpy
 )
 if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=DEBIAN_FRONTEND "$0" "$@"

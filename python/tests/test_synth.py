@@ -1,0 +1,169 @@
+"""The synth Python module, run by ctest with PYTHONPATH=build/python (python/CMakeLists.txt).
+
+SYNTH_BINARY is the synth executable (for runs written by the command line) and
+SYNTH_SOURCE_DIR the source tree (for the shipped tasks)."""
+
+import csv
+import json
+import os
+import signal
+import subprocess
+import tempfile
+import time
+import unittest
+
+import synth
+
+SOURCE = os.environ.get("SYNTH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
+BINARY = os.environ.get("SYNTH_BINARY", os.path.join(SOURCE, "build", "synth"))
+FIVE_POINTS = os.path.join(SOURCE, "tasks", "fourbar-five-points.yaml")
+QUADRATIC = os.path.join(SOURCE, "tasks", "quadratic.yaml")
+
+
+def csv_rows(path):
+    with open(path, newline="", encoding="utf-8") as file:
+        return list(csv.DictReader(file))
+
+
+def sorted_points(run):
+    return sorted(tuple((z.real, z.imag) for z in map(complex, point)) for point in run.solutions)
+
+
+class FourBarFivePoints(unittest.TestCase):
+    """One in-process run of the shipped five-point task, without the solution cache so that
+    it is solved by monodromy loops (Morgan & Wampler: 36 solutions)."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.out = os.path.join(cls.tmp.name, "five")
+        cls.loops = []
+        cls.result = synth.fourbar(FIVE_POINTS, out=cls.out, no_cache=True, seed=3, quiet=True,
+                                progress=cls.loops.append)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_finds_all_36_solutions_certified(self):
+        self.assertEqual(self.result.exit_code, 0)
+        self.assertEqual(self.result.summary["solutions"], 36)
+        self.assertIs(self.result.certified, True)
+        self.assertEqual(len(self.result.solutions), 36)
+        self.assertEqual(len(self.result.solution_classes), 36)
+
+    def test_linkages_are_the_rows_of_linkages_csv(self):
+        rows = csv_rows(os.path.join(self.out, "linkages.csv"))
+        self.assertGreater(len(rows), 0)
+        self.assertEqual(len(self.result.linkages), len(rows))
+        for linkage, row in zip(self.result.linkages, rows):
+            self.assertEqual(linkage["candidate"], float(row["candidate"]))
+            self.assertEqual(linkage["len_AC"], float(row["len_AC"]))
+            self.assertIsInstance(linkage["grashof"], str)
+
+    def test_progress_reports_every_loop_once_in_order(self):
+        logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
+        self.assertGreaterEqual(len(self.loops), 1)
+        self.assertEqual([loop["loop"] for loop in self.loops], logged)
+        last = csv_rows(os.path.join(self.out, "loops.csv"))[-1]
+        self.assertEqual(self.loops[-1]["known_after"], int(last["known_after"]))
+
+
+class LoadRun(unittest.TestCase):
+    def test_reads_back_a_run_of_the_executable(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "quadratic")
+            subprocess.run([BINARY, "solve", QUADRATIC, "--out", out, "--quiet", "--seed", "2"],
+                           check=True)
+            run = synth.load_run(out)
+            self.assertEqual(run.directory, os.path.abspath(out))
+            with open(os.path.join(out, "summary.json"), encoding="utf-8") as file:
+                self.assertEqual(run.summary, json.load(file))
+            self.assertIsNone(run.exit_code)
+            self.assertEqual(run.unknowns, ["x", "y"])
+            rows = csv_rows(os.path.join(out, "solutions.csv"))
+            self.assertEqual(len(run.solutions), run.summary["solutions"])
+            self.assertEqual(len(run.solutions), len(rows))
+            if synth.HAVE_NUMPY:
+                self.assertEqual(run.solutions.dtype.kind, "c")
+                self.assertEqual(run.solutions.shape, (len(rows), 2))
+            for point, row in zip(run.solutions, rows):
+                self.assertEqual(complex(point[0]), complex(float(row["x_re"]), float(row["x_im"])))
+                self.assertEqual(complex(point[1]), complex(float(row["y_re"]), float(row["y_im"])))
+            self.assertEqual(run.linkages, [])
+
+    def test_in_process_solve_matches_the_executable(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            by_cli = os.path.join(tmp, "cli")
+            subprocess.run([BINARY, "solve", QUADRATIC, "--out", by_cli, "--quiet", "--seed", "5",
+                            "--threads", "1"], check=True)
+            run = synth.solve(QUADRATIC, out=os.path.join(tmp, "py"), quiet=True, seed=5,
+                              threads=1)
+            self.assertEqual(run.exit_code, 0)
+            self.assertEqual(run.summary["solutions"], synth.load_run(by_cli).summary["solutions"])
+            # Same seed, same thread count: the same points, bit for bit.
+            self.assertEqual(sorted_points(run), sorted_points(synth.load_run(by_cli)))
+
+
+class Options(unittest.TestCase):
+    def test_an_unknown_option_raises_naming_it(self):
+        with self.assertRaisesRegex(TypeError, "bogus_option"):
+            synth.fourbar(FIVE_POINTS, out="/nonexistent/never", bogus_option=1)
+
+    def test_a_refused_value_raises_with_the_command_line_message(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(synth.SynthError) as raised:
+                synth.fourbar(FIVE_POINTS, out=os.path.join(tmp, "x"), seed=-1)
+            self.assertEqual(raised.exception.exit_code, 2)
+            self.assertIn("--seed", str(raised.exception))
+            self.assertFalse(os.path.exists(os.path.join(tmp, "x")))
+
+    def test_an_existing_directory_without_force_raises(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(synth.SynthError) as raised:
+                synth.solve(QUADRATIC, out=tmp, quiet=True)
+            self.assertEqual(raised.exception.exit_code, 2)
+            self.assertIn("--force", str(raised.exception))
+
+    def test_run_command_gives_the_exit_codes_of_the_executable(self):
+        self.assertEqual(synth.run_command("--version"), 0)
+        self.assertEqual(synth.run_command("no-such-command"), 2)
+
+
+class Interrupts(unittest.TestCase):
+    def test_ctrl_c_stops_the_run_and_python_gets_its_handler_back(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "nine")
+            task = os.path.join(SOURCE, "tasks", "alt-nine-points.yaml")
+            # Ctrl-C at the first loop: Alt's problem has 1442 classes, far from done then.
+            # The command's own stop (exit 130), not Python's handler inside the callback.
+            with self.assertRaisesRegex(KeyboardInterrupt, "exit code 130"):
+                synth.fourbar(task, out=out, no_cache=True, quiet=True,
+                              progress=lambda loop: os.kill(os.getpid(), signal.SIGINT))
+            self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.txt")))
+            stopped = synth.load_run(out)
+            self.assertEqual(stopped.summary["termination"], "interrupted")
+            self.assertLess(stopped.summary["solution_classes"], 1442)
+            # Python's own handler is back: a second Ctrl-C interrupts the sleep here.
+            with self.assertRaises(KeyboardInterrupt):
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(5)
+
+    def test_an_exception_in_the_callback_stops_the_run_and_is_raised(self):
+        class Stop(Exception):
+            pass
+
+        def stop(loop):
+            raise Stop(loop["loop"])
+
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(Stop):
+                synth.fourbar(os.path.join(SOURCE, "tasks", "alt-nine-points.yaml"),
+                              out=os.path.join(tmp, "nine"), no_cache=True, quiet=True,
+                              progress=stop)
+            # The process is free for the next command.
+            self.assertEqual(synth.run_command("--version"), 0)
+
+
+if __name__ == "__main__":
+    unittest.main()
