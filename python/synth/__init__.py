@@ -136,14 +136,31 @@ def certify(directory, **options):
 
 
 def draw(directory, **options):
-    """synth draw DIR; returns the paths of the drawings it wrote."""
+    """synth draw DIR; returns the paths of the drawings it wrote (or rewrote)."""
     args = ["draw", os.fspath(directory)] + _flags("draw", options)
+    out = options.get("out")
+    # Where the pictures go: beside --out FILE, or DIR/drawings.
+    where = (os.path.dirname(os.path.abspath(os.fspath(out))) if out
+             else os.path.join(os.fspath(directory), "drawings"))
+    before = _files_in(where)
     code, stderr = _run(args, None)
     _raise_for(args, code, stderr)
-    drawings = os.path.join(options.get("out") or os.path.join(os.fspath(directory), "drawings"))
-    if not os.path.isdir(drawings):
-        return []
-    return sorted(os.path.join(drawings, name) for name in os.listdir(drawings))
+    return sorted(path for path, identity in _files_in(where).items()
+                  if before.get(path) != identity)
+
+
+def _files_in(directory):
+    """{path: (inode, mtime, size)} of the files in a directory (none when it is missing)."""
+    try:
+        entries = list(os.scandir(directory))
+    except OSError:
+        return {}
+    files = {}
+    for entry in entries:
+        if entry.is_file():
+            stat = entry.stat()
+            files[entry.path] = (stat.st_ino, stat.st_mtime_ns, stat.st_size)
+    return files
 
 
 def _run_to_directory(command, input_path, options, progress):

@@ -17,6 +17,7 @@ import synth
 SOURCE = os.environ.get("SYNTH_SOURCE_DIR", os.path.join(os.path.dirname(__file__), "..", ".."))
 BINARY = os.environ.get("SYNTH_BINARY", os.path.join(SOURCE, "build", "synth"))
 FIVE_POINTS = os.path.join(SOURCE, "tasks", "fourbar-five-points.yaml")
+SEVEN_POINTS = os.path.join(SOURCE, "tasks", "fourbar-seven-points.yaml")
 QUADRATIC = os.path.join(SOURCE, "tasks", "quadratic.yaml")
 
 
@@ -60,6 +61,14 @@ class FourBarFivePoints(unittest.TestCase):
             self.assertEqual(linkage["candidate"], float(row["candidate"]))
             self.assertEqual(linkage["len_AC"], float(row["len_AC"]))
             self.assertIsInstance(linkage["grashof"], str)
+
+    def test_draw_returns_the_pictures_it_wrote(self):
+        drawings = synth.draw(self.out, top=1)
+        self.assertEqual([os.path.basename(path) for path in drawings],
+                         ["candidate-0-animated.svg", "candidate-0.svg"])
+        for path in drawings:
+            with open(path, encoding="utf-8") as file:
+                self.assertIn("<svg", file.read(200))
 
     def test_progress_reports_every_loop_once_in_order(self):
         logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
@@ -133,21 +142,38 @@ class Options(unittest.TestCase):
 class Interrupts(unittest.TestCase):
     def test_ctrl_c_stops_the_run_and_python_gets_its_handler_back(self):
         with tempfile.TemporaryDirectory() as tmp:
-            out = os.path.join(tmp, "nine")
-            task = os.path.join(SOURCE, "tasks", "alt-nine-points.yaml")
-            # Ctrl-C at the first loop: Alt's problem has 1442 classes, far from done then.
+            out = os.path.join(tmp, "seven")
+            # Ctrl-C at the first loop report, far from the 243 classes of the seven-point
+            # task (without the trace test, so that the resumed run below takes a second).
             # The command's own stop (exit 130), not Python's handler inside the callback.
             with self.assertRaisesRegex(KeyboardInterrupt, "exit code 130"):
-                synth.fourbar(task, out=out, no_cache=True, quiet=True,
+                synth.fourbar(SEVEN_POINTS, out=out, no_cache=True, no_certify=True, quiet=True,
                               progress=lambda loop: os.kill(os.getpid(), signal.SIGINT))
             self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.txt")))
             stopped = synth.load_run(out)
             self.assertEqual(stopped.summary["termination"], "interrupted")
-            self.assertLess(stopped.summary["solution_classes"], 1442)
+            self.assertLess(stopped.summary["solution_classes"], 243)
             # Python's own handler is back: a second Ctrl-C interrupts the sleep here.
             with self.assertRaises(KeyboardInterrupt):
                 os.kill(os.getpid(), signal.SIGINT)
                 time.sleep(5)
+            # resume reports only the loops it runs, and completes the set.
+            resumed_loops = []
+            resumed = synth.resume(out, quiet=True, progress=resumed_loops.append)
+            self.assertEqual(resumed.exit_code, 0)
+            self.assertEqual(resumed.summary["solutions"], 486)
+            done_before = stopped.summary["loops"]
+            self.assertEqual([loop["loop"] for loop in resumed_loops],
+                             list(range(done_before + 1, resumed.summary["loops"] + 1)))
+
+    def test_exit_3_returns_the_run_marked_not_certified(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            # Stopped early, and too little time for the trace test: finished, not certified.
+            run = synth.fourbar(FIVE_POINTS, out=os.path.join(tmp, "early"), no_cache=True,
+                                quiet=True, time_limit=0.01, certify_budget=0.2)
+            self.assertEqual(run.exit_code, 3)
+            self.assertIs(run.certified, False)
+            self.assertLess(run.summary["solutions"], 36)
 
     def test_an_exception_in_the_callback_stops_the_run_and_is_raised(self):
         class Stop(Exception):
@@ -158,9 +184,8 @@ class Interrupts(unittest.TestCase):
 
         with tempfile.TemporaryDirectory() as tmp:
             with self.assertRaises(Stop):
-                synth.fourbar(os.path.join(SOURCE, "tasks", "alt-nine-points.yaml"),
-                              out=os.path.join(tmp, "nine"), no_cache=True, quiet=True,
-                              progress=stop)
+                synth.fourbar(SEVEN_POINTS, out=os.path.join(tmp, "seven"), no_cache=True,
+                              no_certify=True, quiet=True, progress=stop)
             # The process is free for the next command.
             self.assertEqual(synth.run_command("--version"), 0)
 
