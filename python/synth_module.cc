@@ -5,6 +5,7 @@
 #include "src/cli/app.h"
 #include "src/cli/monodromy_run.h"
 #include "src/cli/run_support.h"
+#include "src/estimate/capture_recapture.h"
 #include "src/io/checkpoint.h"
 
 #include <pybind11/pybind11.h>
@@ -187,27 +188,56 @@ class CommandJob {
   std::thread worker_;  // last: it starts in the constructor and uses the members above
 };
 
-// The loop records of a checkpoint file (loops.csv's first columns), or None when the file is
-// missing or unreadable (being replaced, or not yet written).
+// A number, or None where loops.csv leaves the field empty.
+py::object NumberOrNone(bool present, double value) {
+  return present ? py::object(py::float_(value)) : py::object(py::none());
+}
+
+// One loop as a dict with the names of loops.csv's columns: the counts, and the
+// likelihood-ratio estimate of this loop alone (the one the live display shows).
+py::dict LoopDict(const synth::LoopRecord& r, const synth::LoopEstimates& e) {
+  py::dict loop;
+  loop["loop"] = r.loop;
+  loop["started"] = r.started;
+  loop["ended"] = r.ended;
+  loop["recaptured"] = r.recaptured;
+  loop["new"] = r.new_classes;
+  loop["failed"] = r.failed;
+  loop["jumps"] = r.jumps;
+  loop["known_after"] = r.known_after;
+  loop["seconds"] = r.seconds;
+  const synth::Estimate& lr = e.likelihood;
+  const bool trusted = lr.available && lr.interval_caveat == nullptr;
+  loop["likelihood"] = NumberOrNone(lr.available, lr.value);
+  loop["likelihood_low"] = NumberOrNone(trusted, lr.low);
+  loop["likelihood_high"] = NumberOrNone(trusted, lr.high);
+  // As loops.csv: the single-loop intervals share one caveat, which Chapman's always carries.
+  const char* caveat =
+      lr.interval_caveat != nullptr ? lr.interval_caveat : e.chapman.interval_caveat;
+  loop["interval_note"] = caveat == nullptr ? "" : caveat;
+  return loop;
+}
+
+// The loops of a checkpoint file, or None when the file is missing or unreadable (being
+// replaced, or not yet written).
 py::object CheckpointLoops(const std::string& path) {
+  std::vector<synth::LoopEstimates> estimates;
   synth::Expected<synth::MonodromyState> state = [&] {
     const py::gil_scoped_release release;
-    return synth::ReadCheckpoint(path, nullptr);
+    synth::Expected<synth::MonodromyState> read = synth::ReadCheckpoint(path, nullptr);
+    if (read) {
+      std::vector<synth::LoopCounts> counts;
+      for (const synth::LoopRecord& r : read->loops) {
+        counts.push_back({r.started, r.ended, r.recaptured, r.known_after});
+      }
+      estimates = synth::EstimateLoops(counts, synth::EstimatorOptions{});
+    }
+    return read;
   }();
   if (!state) return py::none();
   py::list loops;
-  for (const synth::LoopRecord& r : state->loops) {
-    py::dict loop;
-    loop["loop"] = r.loop;
-    loop["started"] = r.started;
-    loop["ended"] = r.ended;
-    loop["recaptured"] = r.recaptured;
-    loop["new_classes"] = r.new_classes;
-    loop["failed"] = r.failed;
-    loop["known_after"] = r.known_after;
-    loop["jumps"] = r.jumps;
-    loop["seconds"] = r.seconds;
-    loops.append(std::move(loop));
+  for (std::size_t k = 0; k < state->loops.size() && k < estimates.size(); ++k) {
+    loops.append(LoopDict(state->loops[k], estimates[k]));
   }
   return std::move(loops);
 }

@@ -107,9 +107,11 @@ def solve(system_yaml, progress=None, **options):
 def fourbar(task_yaml, progress=None, **options):
     """synth fourbar TASKS.yaml with the command line's options; returns the Run.
 
-    progress: a callable given one dict per finished monodromy loop, with loops.csv's counting
-    columns (loop, started, ended, recaptured, new_classes, failed, known_after, jumps,
-    seconds). It is called from this thread while the command works (a loop is seen within
+    progress: a callable given one dict per finished monodromy loop, with loops.csv's names:
+    loop, started, ended, recaptured, new, failed, known_after, seconds, the loop's
+    likelihood-ratio estimate of the number of classes (likelihood, likelihood_low,
+    likelihood_high: None where loops.csv leaves them empty) and interval_note, plus jumps.
+    It is called from this thread while the command works (a loop is seen within
     0.2 s of its checkpoint), and for any loops not yet reported when it returns; a run that
     starts warm from the solution cache has no loops. An exception it raises stops the command
     (which saves, as on Ctrl-C) and is raised again here."""

@@ -74,8 +74,14 @@ class FourBarFivePoints(unittest.TestCase):
         logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
         self.assertGreaterEqual(len(self.loops), 1)
         self.assertEqual([loop["loop"] for loop in self.loops], logged)
-        last = csv_rows(os.path.join(self.out, "loops.csv"))[-1]
-        self.assertEqual(self.loops[-1]["known_after"], int(last["known_after"]))
+        # The same counts and likelihood-ratio estimates as loops.csv, loop by loop.
+        for loop, row in zip(self.loops, csv_rows(os.path.join(self.out, "loops.csv"))):
+            for column in ("started", "ended", "recaptured", "new", "failed", "known_after"):
+                self.assertEqual(loop[column], int(row[column]), column)
+            for column in ("likelihood", "likelihood_low", "likelihood_high"):
+                self.assertEqual(loop[column], float(row[column]) if row[column] else None)
+            self.assertEqual(loop["interval_note"], row["interval_note"])
+        self.assertEqual(self.loops[-1]["likelihood"], 36)
 
 
 class LoadRun(unittest.TestCase):
@@ -140,6 +146,14 @@ class Options(unittest.TestCase):
 
 
 class Interrupts(unittest.TestCase):
+    def setUp(self):
+        # Python's usual Ctrl-C handler, even when started with SIGINT ignored (a shell's
+        # background job), so that its return can be checked.
+        self.before = signal.signal(signal.SIGINT, signal.default_int_handler)
+
+    def tearDown(self):
+        signal.signal(signal.SIGINT, self.before)
+
     def test_ctrl_c_stops_the_run_and_python_gets_its_handler_back(self):
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "seven")
