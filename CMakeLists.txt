@@ -56,7 +56,8 @@ foreach(module ${SYNTH_MODULES})
 endforeach()
 
 option(SYNTH_WITH_PYTHON "The Python module in build/python when pybind11 is installed" ON)
-if(SYNTH_WITH_PYTHON)
+# Not with the sanitizers: their runtime would have to be loaded before the interpreter.
+if(SYNTH_WITH_PYTHON AND NOT SYNTH_SANITIZE)
   add_subdirectory(python)
 endif()
 if(SYNTH_BUILD_TESTS)

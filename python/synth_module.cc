@@ -84,7 +84,7 @@ class StderrTee {
   }
 
  private:
-  static constexpr std::size_t kKeptBytes = 64 * 1024;
+  static constexpr std::size_t kKeptBytes = std::size_t{64} * 1024;
 
   void Copy() {
     char buffer[4096];
@@ -109,12 +109,16 @@ class StderrTee {
 // One synth command line running on its own thread.
 class CommandJob {
  public:
-  explicit CommandJob(std::vector<std::string> args) : worker_([this, args] { Run(args); }) {}
+  explicit CommandJob(std::vector<std::string> args)
+      : worker_([this, args = std::move(args)] { Run(args); }) {}
   ~CommandJob() {
     // Dropped while running (an exception between start and wait): stop the command first.
-    Interrupt();
-    const py::gil_scoped_release release;
-    worker_.join();
+    try {
+      Interrupt();
+      const py::gil_scoped_release release;
+      worker_.join();
+    } catch (...) {  // nothing to do about a failed join at this point
+    }
   }
   CommandJob(const CommandJob&) = delete;
   CommandJob& operator=(const CommandJob&) = delete;
