@@ -160,9 +160,18 @@ class Interrupts(unittest.TestCase):
             # Ctrl-C at the first loop report, far from the 243 classes of the seven-point
             # task (without the trace test, so that the resumed run below takes a second).
             # The command's own stop (exit 130), not Python's handler inside the callback.
+            # One Ctrl-C: loops reported together would otherwise send more, and one that
+            # comes after the command has returned is Python's (a bare KeyboardInterrupt).
+            sent = []
+
+            def ctrl_c_once(loop):
+                if not sent:
+                    sent.append(loop["loop"])
+                    os.kill(os.getpid(), signal.SIGINT)
+
             with self.assertRaisesRegex(KeyboardInterrupt, "exit code 130"):
                 synth.fourbar(SEVEN_POINTS, out=out, no_cache=True, no_certify=True, quiet=True,
-                              progress=lambda loop: os.kill(os.getpid(), signal.SIGINT))
+                              progress=ctrl_c_once)
             self.assertTrue(os.path.exists(os.path.join(out, "checkpoint.txt")))
             stopped = synth.load_run(out)
             self.assertEqual(stopped.summary["termination"], "interrupted")

@@ -39,8 +39,12 @@ class SavedSignalHandlers {
 std::vector<Command> RegisterCommands(CLI::App& app) {
   app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
   app.require_subcommand(1);
-  return {RegisterTrack(app),   RegisterSolve(app), RegisterResume(app),  RegisterEstimate(app),
-          RegisterFourBar(app), RegisterWatt1(app), RegisterCertify(app), RegisterDraw(app)};
+  std::vector<Command> commands = {RegisterTrack(app), RegisterSolve(app), RegisterResume(app),
+                                   RegisterEstimate(app)};
+  for (Command& command : RegisterMechanisms(app)) commands.push_back(std::move(command));
+  commands.push_back(RegisterCertify(app));
+  commands.push_back(RegisterDraw(app));
+  return commands;
 }
 
 constexpr const char* kDescription =
