@@ -4,7 +4,7 @@
     run = synth.fourbar("tasks/fourbar-five-points.yaml", out="/tmp/five", force=True)
     run.summary["solutions"], len(run.linkages), run.solutions.shape
 
-Keyword options are the command line's options: ``out="/tmp/x"`` is ``--out /tmp/x``,
+Keyword options are the command line's options: ``out="/tmp/x"`` is ``--out=/tmp/x``,
 ``force=True`` is ``--force``, ``no_certify=True`` is ``--no-certify`` (underscores become
 dashes; False and None leave an option out; a list repeats it). An option the command does not
 have raises TypeError before anything runs.
@@ -200,11 +200,11 @@ def _flags(command, options):
         elif not takes_value:
             raise TypeError(f"synth {command} --{name.replace('_', '-')} is a flag: "
                             f"pass True or False, not {value!r}")
+        # --name=value: a value that starts with a dash stays a value.
         elif isinstance(value, (list, tuple)):
-            for item in value:
-                flags += [flag, _text(item)]
+            flags += [f"{flag}={_text(item)}" for item in value]
         else:
-            flags += [flag, _text(value)]
+            flags.append(f"{flag}={_text(value)}")
     return flags
 
 
