@@ -44,6 +44,7 @@ std::vector<Command> RegisterCommands(CLI::App& app) {
   for (Command& command : RegisterMechanisms(app)) commands.push_back(std::move(command));
   commands.push_back(RegisterCertify(app));
   commands.push_back(RegisterDraw(app));
+  commands.push_back(RegisterRank(app));
   return commands;
 }
 
