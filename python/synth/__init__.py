@@ -36,7 +36,7 @@ EXIT_CODES = dict(_synth.exit_codes)
 
 __all__ = [
     "HAVE_NUMPY", "EXIT_CODES", "Run", "SynthError", "load_run", "run_command", "solve",
-    "fourbar", "watt1", "resume", "certify", "draw",
+    "fourbar", "watt1", "resume", "certify", "draw", "rank",
 ]
 
 # synth's interrupt flag is one per process (src/cli/run_support.h), so two commands at once
@@ -135,6 +135,18 @@ def certify(directory, **options):
     """synth certify DIR; returns the Run, whose exit_code and certified say the outcome."""
     args = ["certify", os.fspath(directory)] + _flags("certify", options)
     return _finish(args, os.fspath(directory), None)
+
+
+def rank(directory, **options):
+    """synth rank DIR: the candidates of a finished run filtered and re-ordered without solving
+    again, e.g. ``filter=["longest_link<100", "grashof=crank_rocker"]``,
+    ``sort="-transmission_min_deg"``. Returns the kept rows of linkages.csv as Run.linkages
+    has them; the tables are written to ``out`` (default DIR/ranked) as on the command line."""
+    args = ["rank", os.fspath(directory)] + _flags("rank", options)
+    code, stderr = _run(args, None)
+    _raise_for(args, code, stderr)
+    out = options.get("out") or os.path.join(os.fspath(directory), "ranked")
+    return _read_table(os.path.join(os.fspath(out), "linkages.csv"))
 
 
 def draw(directory, **options):

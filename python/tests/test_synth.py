@@ -70,6 +70,18 @@ class FourBarFivePoints(unittest.TestCase):
             with open(path, encoding="utf-8") as file:
                 self.assertIn("<svg", file.read(200))
 
+    def test_rank_filters_and_sorts_the_finished_run(self):
+        compact = [row for row in self.result.linkages if row["longest_link"] < 100]
+        self.assertGreater(len(compact), 0)
+        self.assertLess(len(compact), len(self.result.linkages))
+        ranked = synth.rank(self.out, filter="longest_link<100", sort="-longest_link")
+        self.assertEqual(sorted(row["candidate"] for row in ranked),
+                         sorted(row["candidate"] for row in compact))
+        lengths = [row["longest_link"] for row in ranked]
+        self.assertEqual(lengths, sorted(lengths, reverse=True))
+        self.assertEqual(len(csv_rows(os.path.join(self.out, "ranked", "linkages.csv"))),
+                         len(ranked))
+
     def test_progress_reports_every_loop_once_in_order(self):
         logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
         self.assertGreaterEqual(len(self.loops), 1)
