@@ -152,6 +152,13 @@ class Options(unittest.TestCase):
             self.assertEqual(raised.exception.exit_code, 2)
             self.assertIn("--force", str(raised.exception))
 
+    def test_watt1_runs_the_watt1_command(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaises(synth.SynthError) as raised:
+                synth.watt1(FIVE_POINTS, out=os.path.join(tmp, "w"))
+            self.assertEqual(raised.exception.exit_code, 2)
+            self.assertIn("the command is 'synth watt1'", str(raised.exception))
+
     def test_run_command_gives_the_exit_codes_of_the_executable(self):
         self.assertEqual(synth.run_command("--version"), 0)
         self.assertEqual(synth.run_command("no-such-command"), 2)
