@@ -36,7 +36,7 @@ EXIT_CODES = dict(_synth.exit_codes)
 
 __all__ = [
     "HAVE_NUMPY", "EXIT_CODES", "Run", "SynthError", "load_run", "run_command", "solve",
-    "fourbar", "watt1", "resume", "certify", "draw", "rank",
+    "fourbar", "watt1", "burmester", "resume", "certify", "draw", "rank",
 ]
 
 # synth's interrupt flag is one per process (src/cli/run_support.h), so two commands at once
@@ -122,6 +122,12 @@ def watt1(task_yaml, progress=None, **options):
     """synth watt1 TASKS.yaml with the command line's options; returns the Run (progress: as
     for fourbar)."""
     return _run_to_directory("watt1", task_yaml, options, progress)
+
+
+def burmester(task_yaml, progress=None, **options):
+    """synth burmester TASKS.yaml (four-bars through five task poses) with the command line's
+    options; returns the Run (progress: as for fourbar)."""
+    return _run_to_directory("burmester", task_yaml, options, progress)
 
 
 def resume(directory, progress=None, **options):

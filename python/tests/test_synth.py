@@ -96,6 +96,17 @@ class FourBarFivePoints(unittest.TestCase):
         self.assertEqual(self.loops[-1]["likelihood"], 36)
 
 
+class Burmester(unittest.TestCase):
+    def test_five_poses_give_the_four_dyads(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "b")
+            task = os.path.join(SOURCE, "tasks", "burmester-five-poses.yaml")
+            run = synth.burmester(task, out=out, no_cache=True, quiet=True)
+            self.assertEqual(run.exit_code, 0)
+            self.assertEqual(run.summary["solutions"], 4)
+            self.assertEqual(len(run.linkages), len(csv_rows(os.path.join(out, "linkages.csv"))))
+
+
 class LoadRun(unittest.TestCase):
     def test_reads_back_a_run_of_the_executable(self):
         with tempfile.TemporaryDirectory() as tmp:
