@@ -1,6 +1,7 @@
 #include "src/cli/app.h"
 
 #include "src/cli/commands.h"
+#include "src/cli/help_format.h"
 #include "src/cli/run_support.h"
 
 #include <CLI/CLI.hpp>
@@ -39,12 +40,15 @@ class SavedSignalHandlers {
 std::vector<Command> RegisterCommands(CLI::App& app) {
   app.set_version_flag("--version", std::string("synth ") + SYNTH_VERSION);
   app.require_subcommand(1);
+  ConfigureHelp(app);
   std::vector<Command> commands = {RegisterTrack(app), RegisterSolve(app), RegisterResume(app),
                                    RegisterEstimate(app)};
   for (Command& command : RegisterMechanisms(app)) commands.push_back(std::move(command));
   commands.push_back(RegisterCertify(app));
   commands.push_back(RegisterDraw(app));
   commands.push_back(RegisterRank(app));
+  commands.push_back(RegisterExport(app));
+  AddHelpExamples(app);
   return commands;
 }
 

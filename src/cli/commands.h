@@ -29,5 +29,6 @@ int ResumeMechanismRun(const std::string& dir, const nlohmann::json& run,
 Command RegisterCertify(CLI::App& app);
 Command RegisterDraw(CLI::App& app);
 Command RegisterRank(CLI::App& app);
+Command RegisterExport(CLI::App& app);
 
 }  // namespace synth::cli

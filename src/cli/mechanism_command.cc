@@ -91,8 +91,13 @@ MechanismFinish FinishFor(const Mechanism& mechanism, TaskPointer task,
                           CandidateSelection selection) {
   return [&mechanism, task, selection](const std::string& dir, const MonodromySolver& solver,
                                        nlohmann::json& summary) {
-    CandidateResult result = mechanism.FindCandidates(
-        *task, solver.solutions(), solver.base_parameters(), {.interrupt = &InterruptFlag()});
+    CandidateOptions options{.interrupt = &InterruptFlag()};
+    if (const auto found = summary.find("uncertified_points");
+        found != summary.end() && found->is_array()) {
+      options.uncertified_points = found->get<std::vector<int>>();
+    }
+    CandidateResult result =
+        mechanism.FindCandidates(*task, solver.solutions(), solver.base_parameters(), options);
     summary.update(result.summary);
     for (const OutputTable& table : Selected(std::move(result.tables), selection, summary)) {
       WriteOutput(dir, table.file_name, FormatCsv(table.table));

@@ -235,7 +235,7 @@ int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver&
     StoreInCache(setup, solver, flags, certification, &cache);
   } else if (cache.store_message.empty()) {
     cache.store_message =
-        certification.trace.passed
+        certification.trace.passed || certification.inherited
             ? "not cached: the certificate covers only the start component (the family was not "
               "shown irreducible)"
             : "not certified (the cache holds only sets that passed the trace test)";

@@ -236,7 +236,8 @@ nlohmann::json EstimateJson(const Estimate& estimate) {
 }
 
 std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
-                                  std::span<const LoopEstimates> estimates, int window) {
+                                  std::span<const LoopEstimates> estimates, int window,
+                                  int orbit_size) {
   constexpr int kPanels = 4;
   std::vector<std::vector<EstimateSeriesPoint>> panels(kPanels);
   for (std::size_t k = 0; k < loops.size() && k < estimates.size(); ++k) {
@@ -253,68 +254,12 @@ std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
   }
   return RenderEstimatesSvg({"Likelihood ratio", "Lincoln-Petersen", "Chapman",
                              "Schnabel (window " + std::to_string(window) + ")"},
-                            panels, "Estimated number of solution classes per loop");
-}
-
-ProgressReporter::ProgressReporter(bool quiet)
-    : quiet_(quiet),
-      terminal_(isatty(STDERR_FILENO) != 0),
-      start_(std::chrono::steady_clock::now()) {}
-
-namespace {
-std::string FormatEstimate(const Estimate& e) {
-  if (!e.available) return "n/a";
-  char buffer[128];
-  if (e.interval_caveat != nullptr) {
-    // An interval that would cover the count far less often than it claims is not printed.
-    std::snprintf(buffer, sizeof buffer, "%.0f (no interval: %s)", e.value, e.interval_caveat);
-  } else if (std::isfinite(e.high)) {
-    std::snprintf(buffer, sizeof buffer, "%.0f [%.0f, %.0f]", e.value, e.low, e.high);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%.0f [%.0f, inf]", e.value, e.low);
-  }
-  return buffer;
-}
-}  // namespace
-
-void ProgressReporter::OnPass(const PassProgress& p) {
-  if (quiet_ || !terminal_) return;
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = seconds > 0 ? (total_paths_ + p.paths_done) / seconds : 0.0;
-  std::fprintf(stderr, "\r\033[Kloop %d: %lld/%lld paths, known %lld, %.0f paths/s, %lld failures",
-               p.loop, static_cast<long long>(p.paths_done), static_cast<long long>(p.paths_total),
-               static_cast<long long>(p.known), rate,
-               static_cast<long long>(failures_ + p.failures));
-  line_open_ = true;
-}
-
-void ProgressReporter::OnLoop(const LoopRecord& r, const LoopEstimates& e, int orbit_size) {
-  total_paths_ += r.started;
-  failures_ += r.failed;
-  if (quiet_) return;
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  const double rate = seconds > 0 ? total_paths_ / seconds : 0.0;
-  const std::string schnabel = FormatEstimate(e.schnabel);
-  if (terminal_) std::fprintf(stderr, "\r\033[K");
-  std::fprintf(
-      stderr,
-      "loop %d: known %lld%s (+%lld), recaptured %lld/%lld, estimate %s, Schnabel %s, "
-      "%.0f paths/s, %lld failures\n",
-      r.loop, static_cast<long long>(r.known_after),
-      orbit_size > 1
-          ? (" classes (" + std::to_string(r.known_after * orbit_size) + " points)").c_str()
-          : "",
-      static_cast<long long>(r.new_classes), static_cast<long long>(r.recaptured),
-      static_cast<long long>(r.started), FormatEstimate(e.likelihood).c_str(), schnabel.c_str(),
-      rate, static_cast<long long>(failures_));
-  line_open_ = false;
-}
-
-void ProgressReporter::Finish() {
-  if (line_open_ && terminal_) std::fprintf(stderr, "\n");
-  line_open_ = false;
+                            panels,
+                            orbit_size > 1
+                                ? "Estimated number of solution classes per loop (each class: " +
+                                      std::to_string(orbit_size) + " solutions)"
+                                : "Estimated number of solutions per loop",
+                            {.counted = orbit_size > 1 ? "solution classes" : "solutions"});
 }
 
 }  // namespace synth::cli

@@ -2,6 +2,7 @@
 // JSON and the SIGINT flag. Only the CLI prints; algorithms report through callbacks.
 #pragma once
 
+#include "src/cli/progress.h"
 #include "src/core/error.h"
 #include "src/estimate/capture_recapture.h"
 #include "src/solver/monodromy.h"
@@ -74,26 +75,10 @@ nlohmann::json EstimateJson(const Estimate& estimate);
 
 // estimates.svg of a monodromy run: one panel per estimator (likelihood ratio, Lincoln–Petersen,
 // Chapman, Schnabel over `window` loops) against the classes known. An interval that carries a
-// caveat is not drawn, and a note under its panel says at how many loops.
+// caveat is not drawn, and a note under its panel says at how many loops. The y axis says
+// "solutions" when each class is one solution (orbit_size 1), else "solution classes".
 std::string RenderRunEstimatesSvg(std::span<const LoopRecord> loops,
-                                  std::span<const LoopEstimates> estimates, int window);
-
-// Live progress: one updating line on a terminal, one plain line per loop otherwise.
-class ProgressReporter {
- public:
-  explicit ProgressReporter(bool quiet);
-  void OnPass(const PassProgress& progress);
-  void OnLoop(const LoopRecord& record, const LoopEstimates& estimates, int orbit_size);
-  void Finish();
-
- private:
-  bool quiet_;
-  bool terminal_;
-  bool line_open_ = false;
-  std::chrono::steady_clock::time_point start_;
-  std::int64_t paths_before_pass_ = 0;
-  std::int64_t total_paths_ = 0;
-  std::int64_t failures_ = 0;
-};
+                                  std::span<const LoopEstimates> estimates, int window,
+                                  int orbit_size = 1);
 
 }  // namespace synth::cli

@@ -163,6 +163,7 @@ std::string DefectNames(const FourBarDefects& d) {
 // A refined (or fitted), analysed four-bar.
 struct FourBarCandidate {
   int cognate_class = 0;
+  std::string certified;  // linkages.csv's `certified` (CandidateOptions::CertifiedColumn)
   MadeUpFourBar linkage;
   RefineSummary refine;
   std::optional<FourBarFitResult> fit;  // with fit: least_squares
@@ -423,7 +424,8 @@ std::vector<std::string> LinkageHeader(bool fitting) {
                                       "defects_other_input",
                                       "task_error",
                                       "refine_status",
-                                      "refine_residual"};
+                                      "refine_residual",
+                                      "certified"};
   if (fitting) {
     for (const char* column : {"P_x", "P_y", "fit_rms_error", "fit_max_error"}) {
       columns.push_back(column);
@@ -458,7 +460,7 @@ std::vector<std::string> LinkageRow(int candidate, int cognate_class, const Four
        FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
        DefectNames(other.defects),
        FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error), refine.termination,
-       FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual)});
+       FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
   if (c.fit) {
     for (const double value : {m.P0.x(), m.P0.y(), c.fit->rms_error, c.fit->max_error}) {
       row.push_back(FormatNumber(value));
@@ -586,7 +588,10 @@ class FourBarMechanismImpl final : public Mechanism {
         }
         std::optional<FourBarCandidate> candidate =
             pipeline.Consider(c, set.point(point), emitted_in_class);
-        if (candidate) kept.push_back(std::move(*candidate));
+        if (candidate) {
+          candidate->certified = options.CertifiedColumn({point});
+          kept.push_back(std::move(*candidate));
+        }
       }
     }
     const double span = pipeline.task_span();

@@ -7,6 +7,7 @@
 // and written in an order that does not depend on the order of discovery. The Ω-cognates of a
 // six-bar are distinct six-bars and share a cognate_class.
 #include "src/analysis/linkage_analysis.h"
+#include "src/analysis/motion.h"
 #include "src/io/csv.h"
 #include "src/io/task_file.h"
 #include "src/mechanisms/mechanism.h"
@@ -43,6 +44,7 @@ struct Watt1Candidate {
   TransmissionAngleRange transmission;          // of that loop, at D
   FourBarDefects defects;                       // of that loop, driven through F's task points
   double task_error = 0;                        // largest loop-closure residual over the poses
+  std::string certified;  // linkages.csv's `certified` (CandidateOptions::CertifiedColumn)
 
   bool defect_free() const { return !defects.circuit && !defects.branch && !defects.order; }
   double longest_link() const {
@@ -69,23 +71,7 @@ struct Watt1Candidate {
 // The joints at every pose (world frame) from the joints at pose 1 and the link rotations.
 std::vector<std::array<Eigen::Vector2d, kWatt1NumJoints>> JointsAtPoses(
     const Watt1RefineResult& r) {
-  std::vector<std::array<Eigen::Vector2d, kWatt1NumJoints>> poses;
-  const auto& j = r.joints;
-  auto turn = [](const Eigen::Vector2d& origin, double angle, const Eigen::Vector2d& point) {
-    const Eigen::Vector2d d = point - origin;
-    const double c = std::cos(angle), s = std::sin(angle);
-    return Eigen::Vector2d(origin.x() + c * d.x() - s * d.y(), origin.y() + s * d.x() + c * d.y());
-  };
-  for (const Watt1Rotations& t : r.rotations) {
-    std::array<Eigen::Vector2d, kWatt1NumJoints> at = j;
-    at[kJointC] = turn(j[kJointA], t[0], j[kJointC]);
-    at[kJointE] = turn(j[kJointA], t[0], j[kJointE]);
-    at[kJointD] = turn(j[kJointB], t[1], j[kJointD]);
-    at[kJointF] = at[kJointC] + (turn(j[kJointC], t[2], j[kJointF]) - j[kJointC]);
-    at[kJointG] = at[kJointE] + (turn(j[kJointE], t[3], j[kJointG]) - j[kJointE]);
-    poses.push_back(at);
-  }
-  return poses;
+  return Watt1JointsAtRotations(r.joints, r.rotations);
 }
 
 struct Watt1Counts {
@@ -141,7 +127,7 @@ std::vector<std::string> LinkageHeader(bool report_cognate_b) {
   for (const char* name :
        {"longest_link", "size_ratio", "grashof_ACDB", "circuit_defect", "branch_defect",
         "order_defect", "transmission_min_deg", "transmission_max_deg", "task_error",
-        "refine_status", "refine_residual"}) {
+        "refine_status", "refine_residual", "certified"}) {
     header.emplace_back(name);
   }
   if (report_cognate_b) {
@@ -165,12 +151,13 @@ CsvTable LinkagesTable(const std::vector<Watt1Candidate>& kept, const std::vecto
     for (double length : MakeWatt1Linkage(c.refined.joints).lengths) {
       row.push_back(FormatNumber(length));
     }
-    row.insert(row.end(),
-               {FormatNumber(c.longest_link()), FormatNumber(c.longest_link() / task_span),
-                std::string(ToString(c.grashof)), Flag(c.defects.circuit), Flag(c.defects.branch),
-                Flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
-                FormatNumber(Degrees(c.transmission.max_angle)), FormatNumber(c.task_error),
-                c.refined.summary.termination, FormatNumber(c.refined.summary.max_residual)});
+    row.insert(
+        row.end(),
+        {FormatNumber(c.longest_link()), FormatNumber(c.longest_link() / task_span),
+         std::string(ToString(c.grashof)), Flag(c.defects.circuit), Flag(c.defects.branch),
+         Flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
+         FormatNumber(Degrees(c.transmission.max_angle)), FormatNumber(c.task_error),
+         c.refined.summary.termination, FormatNumber(c.refined.summary.max_residual), c.certified});
     if (report_cognate_b) {
       const auto cognate = Watt1Cognate(c.refined.joints);
       row.push_back(cognate ? FormatNumber((*cognate)[kJointB].x()) : "");
@@ -254,7 +241,10 @@ class Watt1MechanismImpl final : public Mechanism {
         }
         std::optional<Watt1Candidate> candidate =
             ConsiderWatt1(task, c, set.point(point), parameters, counts);
-        if (candidate) kept.push_back(std::move(*candidate));
+        if (candidate) {
+          candidate->certified = options.CertifiedColumn({point});
+          kept.push_back(std::move(*candidate));
+        }
       }
     }
     std::vector<Eigen::Vector2d> origins;
