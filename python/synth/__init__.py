@@ -36,7 +36,7 @@ EXIT_CODES = dict(_synth.exit_codes)
 
 __all__ = [
     "HAVE_NUMPY", "EXIT_CODES", "Run", "SynthError", "load_run", "run_command", "solve",
-    "fourbar", "watt1", "burmester", "resume", "certify", "draw", "rank",
+    "fourbar", "watt1", "burmester", "resume", "certify", "draw", "rank", "export",
 ]
 
 # synth's interrupt flag is one per process (src/cli/run_support.h), so two commands at once
@@ -167,6 +167,25 @@ def draw(directory, **options):
     _raise_for(args, code, stderr)
     return sorted(path for path, identity in _files_in(where).items()
                   if before.get(path) != identity)
+
+
+def export(directory, **options):
+    """synth export DIR (candidate=K, format='json'|'dxf'|'csv', out=FILE, frames=N); returns
+    the path of the file it wrote (None for out='-', which writes to standard output)."""
+    args = ["export", os.fspath(directory)] + _flags("export", options)
+    out = options.get("out")
+    if out == "-":
+        code, stderr = _run(args, None)
+        _raise_for(args, code, stderr)
+        return None
+    where = (os.path.dirname(os.path.abspath(os.fspath(out))) if out
+             else os.path.join(os.fspath(directory), "export"))
+    before = _files_in(where)
+    code, stderr = _run(args, None)
+    _raise_for(args, code, stderr)
+    written = sorted(path for path, identity in _files_in(where).items()
+                     if before.get(path) != identity)
+    return written[0] if written else None
 
 
 def _files_in(directory):

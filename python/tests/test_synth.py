@@ -82,6 +82,16 @@ class FourBarFivePoints(unittest.TestCase):
         self.assertEqual(len(csv_rows(os.path.join(self.out, "ranked", "linkages.csv"))),
                          len(ranked))
 
+    def test_export_writes_the_candidates_joints(self):
+        path = synth.export(self.out, candidate=0, format="json")
+        self.assertEqual(os.path.dirname(path), os.path.join(self.out, "export"))
+        with open(path, encoding="utf-8") as file:
+            exported = json.load(file)
+        joints = {name: xy for joint in exported["joints"] for name, xy in joint.items()}
+        best = self.result.linkages[0]
+        for name in "ABCD":
+            self.assertEqual(joints[name], [best[name + "_x"], best[name + "_y"]], name)
+
     def test_progress_reports_every_loop_once_in_order(self):
         logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
         self.assertGreaterEqual(len(self.loops), 1)
