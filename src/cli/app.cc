@@ -48,6 +48,7 @@ std::vector<Command> RegisterCommands(CLI::App& app) {
   commands.push_back(RegisterDraw(app));
   commands.push_back(RegisterRank(app));
   commands.push_back(RegisterExport(app));
+  commands.push_back(RegisterReport(app));
   AddHelpExamples(app);
   return commands;
 }

@@ -30,5 +30,6 @@ Command RegisterCertify(CLI::App& app);
 Command RegisterDraw(CLI::App& app);
 Command RegisterRank(CLI::App& app);
 Command RegisterExport(CLI::App& app);
+Command RegisterReport(CLI::App& app);
 
 }  // namespace synth::cli

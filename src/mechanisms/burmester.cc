@@ -6,6 +6,7 @@
 #include "src/io/file_util.h"
 #include "src/mechanisms/mechanism.h"
 #include "src/mechanisms/ranking.h"
+#include "src/report/candidate_drawing.h"
 
 #include <ceres/ceres.h>
 #include <yaml-cpp/depthguard.h>
@@ -817,9 +818,27 @@ CsvTable ConfigurationsTable(const BurmesterSynthesis& synthesis) {
   return table;
 }
 
+// The task of a Burmester run for its drawing: the coupler point P is the task frame's origin.
+Expected<bool> ReadBurmesterTasksForDrawing(const std::string& path, RunDirectory* run) {
+  Expected<BurmesterTask> task = ReadBurmesterTask(path);
+  if (!task) return std::unexpected(task.error());
+  run->task_poses = task->poses;
+  run->task_points.clear();
+  for (const Pose2& pose : task->poses) run->task_points.push_back(pose.position);
+  if (!task->units.empty()) run->units = task->units;
+  return true;
+}
+
 class BurmesterMechanismImpl final : public Mechanism {
  public:
   std::string_view name() const override { return "burmester"; }
+  std::optional<MechanismDrawing> Drawing() const override {
+    // A four-bar like the path generator's, its coupler point the task frame's origin.
+    MechanismDrawing drawing = FourBarDrawing("burmester");
+    drawing.display_name = "four-bar (motion generation)";
+    drawing.read_tasks = ReadBurmesterTasksForDrawing;
+    return drawing;
+  }
   std::string_view description() const override {
     return "Every four-bar whose coupler takes the five task poses (Burmester's dyads)";
   }

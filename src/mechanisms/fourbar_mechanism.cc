@@ -19,6 +19,7 @@
 #include "src/mechanisms/mechanism.h"
 #include "src/mechanisms/ranking.h"
 #include "src/refine/refine.h"
+#include "src/report/candidate_drawing.h"
 
 #include <algorithm>
 #include <array>
@@ -607,6 +608,8 @@ class FourBarMechanismImpl final : public Mechanism {
     result.candidates = num_kept;
     return result;
   }
+
+  std::optional<MechanismDrawing> Drawing() const override { return FourBarDrawing(); }
 
  private:
   static const FourBarTask& TaskOf(const MechanismTask& task) {
