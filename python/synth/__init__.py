@@ -36,7 +36,7 @@ EXIT_CODES = dict(_synth.exit_codes)
 
 __all__ = [
     "HAVE_NUMPY", "EXIT_CODES", "Run", "SynthError", "load_run", "run_command", "solve",
-    "fourbar", "watt1", "burmester", "resume", "certify", "draw", "rank", "export",
+    "fourbar", "watt1", "burmester", "resume", "certify", "draw", "rank", "export", "report",
 ]
 
 # synth's interrupt flag is one per process (src/cli/run_support.h), so two commands at once
@@ -167,6 +167,15 @@ def draw(directory, **options):
     _raise_for(args, code, stderr)
     return sorted(path for path, identity in _files_in(where).items()
                   if before.get(path) != identity)
+
+
+def report(directory, **options):
+    """synth report DIR (drawn=N): writes the run's self-contained report.html again; returns
+    its path. Mechanism runs also write it at their end."""
+    args = ["report", os.fspath(directory)] + _flags("report", options)
+    code, stderr = _run(args, None)
+    _raise_for(args, code, stderr)
+    return os.path.join(os.path.abspath(os.fspath(directory)), "report.html")
 
 
 def export(directory, **options):

@@ -92,6 +92,14 @@ class FourBarFivePoints(unittest.TestCase):
         for name in "ABCD":
             self.assertEqual(joints[name], [best[name + "_x"], best[name + "_y"]], name)
 
+    def test_the_run_wrote_its_report_and_report_writes_it_again(self):
+        path = os.path.join(self.out, "report.html")
+        self.assertTrue(os.path.exists(path))
+        os.remove(path)
+        self.assertEqual(synth.report(self.out, drawn=1), path)
+        with open(path, encoding="utf-8") as file:
+            self.assertIn("<html", file.read(2000).lower())
+
     def test_progress_reports_every_loop_once_in_order(self):
         logged = [int(row["loop"]) for row in csv_rows(os.path.join(self.out, "loops.csv"))]
         self.assertGreaterEqual(len(self.loops), 1)
