@@ -55,6 +55,11 @@ foreach(module ${SYNTH_MODULES})
   endif()
 endforeach()
 
+option(SYNTH_WITH_PYTHON "The Python module in build/python when pybind11 is installed" ON)
+# Not with the sanitizers: their runtime would have to be loaded before the interpreter.
+if(SYNTH_WITH_PYTHON AND NOT SYNTH_SANITIZE)
+  add_subdirectory(python)
+endif()
 if(SYNTH_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -10,6 +10,7 @@ packages=(
   libopenmpi-dev openmpi-bin
   python3-ezdxf
   chromium
+  python3-dev pybind11-dev python3-numpy
 )
 if [ "$(id -u)" -ne 0 ]; then
   exec sudo --preserve-env=DEBIAN_FRONTEND "$0" "$@"

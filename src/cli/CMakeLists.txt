@@ -3,7 +3,7 @@ synth_add_library(NAME cli_commands
        estimate_command.cc
        mechanism_command.cc mechanism_run.cc certify_command.cc draw_command.cc rank_command.cc
        export_command.cc report_command.cc
-       certificate_scope.cc help_format.cc progress.cc
+       certificate_scope.cc help_format.cc progress.cc app.cc
   DEPS synth_io synth_estimate synth_solver synth_parallel synth_mechanism_catalog synth_export
        synth_report)
 if(CLI11_FOUND)
@@ -14,7 +14,7 @@ endif()
 
 add_executable(synth main.cc)
 target_link_libraries(synth PRIVATE synth_cli_commands)
-target_compile_definitions(synth PRIVATE SYNTH_VERSION="${PROJECT_VERSION}")
+set_source_files_properties(app.cc PROPERTIES COMPILE_DEFINITIONS SYNTH_VERSION="${PROJECT_VERSION}")
 # The executable lives at build/synth.
 set_target_properties(synth PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 
