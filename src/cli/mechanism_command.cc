@@ -91,7 +91,8 @@ MechanismFinish FinishFor(const Mechanism& mechanism, TaskPointer task,
                           CandidateSelection selection) {
   return [&mechanism, task, selection](const std::string& dir, const MonodromySolver& solver,
                                        nlohmann::json& summary) {
-    CandidateOptions options{.interrupt = &InterruptFlag()};
+    CandidateOptions options;
+    options.interrupt = &InterruptFlag();
     if (const auto found = summary.find("uncertified_points");
         found != summary.end() && found->is_array()) {
       options.uncertified_points = found->get<std::vector<int>>();

@@ -472,7 +472,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   for (int again = 0;
        again < options.pencil_redraws && !verdict.passed && verdict.failures > 0 &&
        verdict.jumps == 0 && !search_ended_early() && !over_budget() && !Interrupted(interrupt) &&
-       pencil_paths.num_points() <= options.pencil_redraw_max_points;
+       static_cast<std::int64_t>(pencil_paths.num_points()) <= options.pencil_redraw_max_points;
        ++again) {
     PencilPaths redrawn(system, p_star, pencil, solutions, options, rng);
     redrawn.Sync(other_solver.solutions());
