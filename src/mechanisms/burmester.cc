@@ -1,5 +1,6 @@
 #include "src/mechanisms/burmester.h"
 
+#include "src/analysis/motion.h"
 #include "src/core/check.h"
 #include "src/core/input_limits.h"
 #include "src/io/csv.h"
@@ -629,12 +630,13 @@ std::vector<BurmesterDyadRefineResult> CollectDyads(const std::vector<VectorXc>&
                                                     BurmesterSynthesis& synthesis) {
   const TaskExtent extent = PoseExtent(poses);
   std::vector<BurmesterDyadRefineResult> kept;
-  for (const VectorXc& x : solutions) {
+  for (std::size_t i = 0; i < solutions.size(); ++i) {
     const std::optional<BurmesterDyad> dyad =
-        DecodeRealBurmesterDyad(x, poses, options.real_tolerance);
+        DecodeRealBurmesterDyad(solutions[i], poses, options.real_tolerance);
     if (!dyad) continue;
     ++synthesis.real_solutions;
     BurmesterDyadRefineResult result = RefineTwice(*dyad, poses, extent, options.refine);
+    result.solution = static_cast<int>(i);
     std::string reason = DyadDiscardReason(result, extent, options);
     for (const BurmesterDyadRefineResult& known : kept) {
       const double limit = options.same_dyad * extent.radius;
@@ -670,7 +672,10 @@ BurmesterSynthesis SynthesizeBurmester(const std::vector<VectorXc>& solutions,
   BurmesterSynthesis synthesis;
   const std::vector<BurmesterDyadRefineResult> refined =
       CollectDyads(solutions, poses, options, synthesis);
-  for (const BurmesterDyadRefineResult& r : refined) synthesis.dyads.push_back(r.dyad);
+  for (const BurmesterDyadRefineResult& r : refined) {
+    synthesis.dyads.push_back(r.dyad);
+    synthesis.dyad_solutions.push_back(r.solution);
+  }
   const int n = static_cast<int>(synthesis.dyads.size());
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
@@ -683,6 +688,10 @@ BurmesterSynthesis SynthesizeBurmester(const std::vector<VectorXc>& solutions,
                           &v = refined[static_cast<std::size_t>(j)].summary;
       c->refine_residual = std::max(u.max_residual, v.max_residual);
       c->refine_status = std::string(ToString(u.converged() ? v.termination : u.termination));
+      const LinkageMotion motion = SampleFourBarMotion(c->linkage, {c->linkage.P0});
+      std::vector<std::vector<Eigen::Vector2d>> frames;
+      for (const MotionFrame& f : motion.circuits.front().frames) frames.push_back(f.joints);
+      c->footprint = FootprintOf(frames);
       synthesis.linkages.push_back(std::move(*c));
     }
   }
@@ -717,6 +726,7 @@ std::vector<std::string> BurmesterCsvHeader() {
           "longest_link",
           "link_ratio",
           "size_ratio",
+          "footprint",
           "input_link",
           "grashof",
           "circuit_defect",
@@ -729,6 +739,7 @@ std::vector<std::string> BurmesterCsvHeader() {
           "task_error",
           "refine_status",
           "refine_residual",
+          "certified",
           "task_angle_error_deg",
           "input_dyad",
           "output_dyad"};
@@ -749,7 +760,7 @@ std::string DefectNames(const FourBarDefects& d) {
 }  // namespace
 
 std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate& c,
-                                         double task_span) {
+                                         double task_span, const std::string& certified) {
   const MadeUpFourBar& m = c.linkage;
   auto flag = [](bool value) { return std::string(value ? "true" : "false"); };
   std::vector<std::string> row = {std::to_string(candidate)};
@@ -763,16 +774,26 @@ std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate
   for (const double length : lengths) row.push_back(FormatNumber(length));
   const double longest = c.LongestLink();
   const double shortest = *std::min_element(lengths.begin(), lengths.end());
-  row.insert(
-      row.end(),
-      {FormatNumber(longest), FormatNumber(longest / shortest), FormatNumber(longest / task_span),
-       "AC", std::string(ToString(c.grashof)), flag(c.defects.circuit), flag(c.defects.branch),
-       flag(c.defects.order), FormatNumber(Degrees(c.transmission.min_angle)),
-       FormatNumber(Degrees(c.transmission.max_angle)),
-       std::string(ToString(c.other_input_grashof)), DefectNames(c.other_input_defects),
-       FormatNumber(c.defects.worst_task_error), c.refine_status, FormatNumber(c.refine_residual),
-       FormatNumber(Degrees(c.worst_angle_error)), std::to_string(c.input_dyad),
-       std::to_string(c.output_dyad)});
+  row.insert(row.end(), {FormatNumber(longest),
+                         FormatNumber(longest / shortest),
+                         FormatNumber(longest / task_span),
+                         FormatNumber(c.footprint),
+                         "AC",
+                         std::string(ToString(c.grashof)),
+                         flag(c.defects.circuit),
+                         flag(c.defects.branch),
+                         flag(c.defects.order),
+                         FormatNumber(Degrees(c.transmission.min_angle)),
+                         FormatNumber(Degrees(c.transmission.max_angle)),
+                         std::string(ToString(c.other_input_grashof)),
+                         DefectNames(c.other_input_defects),
+                         FormatNumber(c.defects.worst_task_error),
+                         c.refine_status,
+                         FormatNumber(c.refine_residual),
+                         certified,
+                         FormatNumber(Degrees(c.worst_angle_error)),
+                         std::to_string(c.input_dyad),
+                         std::to_string(c.output_dyad)});
   return row;
 }
 
@@ -892,8 +913,12 @@ class BurmesterMechanismImpl final : public Mechanism {
     linkages.header = BurmesterCsvHeader();
     int defect_free = 0;
     for (std::size_t k = 0; k < synthesis.linkages.size(); ++k) {
-      linkages.rows.push_back(BurmesterCsvRow(static_cast<int>(k), synthesis.linkages[k],
-                                              BurmesterTaskSpan(task.poses)));
+      const BurmesterCandidate& candidate = synthesis.linkages[k];
+      const std::string certified = options.CertifiedColumn(
+          {synthesis.dyad_solutions[static_cast<std::size_t>(candidate.input_dyad)],
+           synthesis.dyad_solutions[static_cast<std::size_t>(candidate.output_dyad)]});
+      linkages.rows.push_back(BurmesterCsvRow(static_cast<int>(k), candidate,
+                                              BurmesterTaskSpan(task.poses), certified));
       defect_free += synthesis.linkages[k].defect_free() ? 1 : 0;
     }
     result.tables = {{"linkages.csv", std::move(linkages)},

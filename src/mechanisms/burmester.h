@@ -107,6 +107,7 @@ double DyadLengthError(const BurmesterDyad& dyad, const std::vector<Pose2>& pose
 struct BurmesterDyadRefineResult {
   BurmesterDyad dyad;
   RefineSummary summary;  // max_residual: DyadLengthError of the answer
+  int solution = -1;      // SynthesizeBurmester: the index of the solution it came from
 };
 
 // Levenberg–Marquardt (Ceres) on the real equations |Z_j − G| − |Z_1 − G| = 0, j = 2..5, in
@@ -134,6 +135,7 @@ struct BurmesterCandidate {
   // Largest |coupler rotation − (θ_j − θ₁)| over the assemblies of `defects` (radians).
   double worst_angle_error = 0;
   double refine_residual = 0;  // the larger DyadLengthError of the two dyads
+  double footprint = 0;        // FootprintOf the circuit through the first pose
   std::string refine_status;   // the worse termination of the two dyad refinements
 
   bool defect_free() const { return !defects.circuit && !defects.branch && !defects.order; }
@@ -159,7 +161,8 @@ struct BurmesterSynthesis {
   std::int64_t real_solutions = 0;
   // Refined and distinct, sorted by ground pivot (x, then y), then moving pivot.
   std::vector<BurmesterDyad> dyads;
-  std::map<std::string, int> discarded;      // reason → count, for dyads
+  std::vector<int> dyad_solutions;       // for each dyad, the index of the solution it came from
+  std::map<std::string, int> discarded;  // reason → count, for dyads
   std::vector<BurmesterCandidate> linkages;  // ranked (src/mechanisms/ranking.h)
 };
 
@@ -179,7 +182,8 @@ double BurmesterTaskSpan(const std::vector<Pose2>& poses);
 // defects and transmission for both inputs, task error, refinement), then task_angle_error_deg
 // and the dyads used.
 std::vector<std::string> BurmesterCsvHeader();
+// `certified`: the column of that name (CandidateOptions::CertifiedColumn of both dyads).
 std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate& linkage,
-                                         double task_span);
+                                         double task_span, const std::string& certified = "");
 
 }  // namespace synth

@@ -408,7 +408,7 @@ TEST(BurmesterMechanism, TablesListTheCrankRockerFirstAndDoNotDependOnTheSeed) {
   for (std::size_t k = 0; k < joints.size(); ++k) {
     EXPECT_NEAR(std::stod(top[k + 1]), joints[k], 1e-8) << one[0].table.header[k + 1];
   }
-  EXPECT_EQ(top[19], "crank_rocker");
+  EXPECT_EQ(top[static_cast<std::size_t>(one[0].table.Column("grashof"))], "crank_rocker");
   EXPECT_EQ(one[1].file_name, "configurations.csv");
   EXPECT_EQ(one[1].table.rows.size(), 6u * kBurmesterNumPoses);
   for (std::uint64_t seed : {2, 3}) {
