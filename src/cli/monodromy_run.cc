@@ -747,22 +747,8 @@ VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, s
 MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
                          const SolutionSet& set, const VectorXc& base, const VectorXc& point,
                          const MonodromyFlags& flags) {
-  std::vector<VectorXc> representatives;
-  for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
-  ParameterHomotopyResult homotopy =
-      TrackParameterHomotopy(system, symmetries, representatives, base, point,
-                             HomotopyOptionsFor(flags), &InterruptFlag());
-  MovedSet moved;
-  moved.summary = homotopy.summary;
-  if (!homotopy.summary.succeeded()) {
-    moved.failure = homotopy.summary.message;
-  } else if (homotopy.summary.points != set.num_points()) {
-    moved.failure = "the moved set holds " + std::to_string(homotopy.summary.points) +
-                    " points, not " + std::to_string(set.num_points());
-  } else {
-    moved.set_there = std::move(homotopy.solutions);
-  }
-  return moved;
+  return synth::MoveSolutionSet(system, symmetries, set, base, point, HomotopyOptionsFor(flags),
+                                &InterruptFlag());
 }
 
 namespace {

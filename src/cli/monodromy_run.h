@@ -156,14 +156,7 @@ ParameterHomotopyOptions HomotopyOptionsFor(const MonodromyFlags& flags);
 VectorXc RandomComplexPoint(const VectorXc& base, const MonodromyFlags& flags, std::uint64_t seed,
                             std::uint64_t stream);
 
-// `set` (solutions at `base`) moved to `point` by a parameter homotopy of its class
-// representatives. `set_there` holds the endpoints when every one is a distinct regular
-// solution and their orbits hold all of the set's points; otherwise `failure` says why.
-struct MovedSet {
-  ParameterHomotopySummary summary;
-  std::optional<SolutionSet> set_there;
-  std::string failure;
-};
+// MoveSolutionSet (src/solver/parameter_homotopy.h) with the run's flags, stopped by Ctrl-C.
 MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
                          const SolutionSet& set, const VectorXc& base, const VectorXc& point,
                          const MonodromyFlags& flags);

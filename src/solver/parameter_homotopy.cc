@@ -274,4 +274,25 @@ ParameterHomotopyResult TrackParameterHomotopy(const PolynomialSystem& system,
   return finish(ParameterHomotopyTermination::kFailed);
 }
 
+MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                         const SolutionSet& set, const VectorXc& from, const VectorXc& to,
+                         const ParameterHomotopyOptions& options,
+                         const std::atomic<bool>* interrupt) {
+  std::vector<VectorXc> representatives;
+  for (int c = 0; c < set.num_classes(); ++c) representatives.push_back(set.representative(c));
+  ParameterHomotopyResult homotopy =
+      TrackParameterHomotopy(system, symmetries, representatives, from, to, options, interrupt);
+  MovedSet moved;
+  moved.summary = homotopy.summary;
+  if (!homotopy.summary.succeeded()) {
+    moved.failure = homotopy.summary.message;
+  } else if (homotopy.summary.points != set.num_points()) {
+    moved.failure = "the moved set holds " + std::to_string(homotopy.summary.points) +
+                    " points, not " + std::to_string(set.num_points());
+  } else {
+    moved.set_there = std::move(homotopy.solutions);
+  }
+  return moved;
+}
+
 }  // namespace synth

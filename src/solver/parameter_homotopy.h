@@ -100,4 +100,18 @@ ParameterHomotopyResult TrackParameterHomotopy(const PolynomialSystem& system,
                                                const ParameterHomotopyOptions& options,
                                                const std::atomic<bool>* interrupt = nullptr);
 
+// `set` (solutions at `from`) moved to `to` by a parameter homotopy of its class
+// representatives. `set_there` holds the endpoints when every one is a distinct regular
+// solution and their orbits hold all of the set's points; otherwise `failure` says why (a set
+// that lost or merged points is no set of the same problem at `to`).
+struct MovedSet {
+  ParameterHomotopySummary summary;
+  std::optional<SolutionSet> set_there;
+  std::string failure;
+};
+MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
+                         const SolutionSet& set, const VectorXc& from, const VectorXc& to,
+                         const ParameterHomotopyOptions& options,
+                         const std::atomic<bool>* interrupt = nullptr);
+
 }  // namespace synth

@@ -121,5 +121,33 @@ TEST(ParameterHomotopyOptions, ValidateNamesTheBadField) {
   EXPECT_NE(why.find("detours"), std::string::npos);
 }
 
+TEST(MoveSolutionSet, CarriesAWholeSetThereAndBackAndRefusesAnIncompleteOne) {
+  const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(3), 5);
+  ASSERT_EQ(solved.solutions.size(), 8u);
+  SolutionSet set(solved.system, {}, 1e-8, 1);
+  for (const VectorXc& x : solved.solutions) set.InsertClass(x, solved.parameters);
+  const VectorXc there = RandomParameters(solved.system.num_parameters(), 3);
+  ParameterHomotopyOptions options;
+  options.threads = 2;
+  const MovedSet moved = MoveSolutionSet(solved.system, {}, set, solved.parameters, there, options);
+  ASSERT_TRUE(moved.set_there.has_value()) << moved.failure;
+  EXPECT_EQ(moved.set_there->num_points(), 8);
+  EXPECT_LT(WorstResidual(solved.system, *moved.set_there, there), 1e-10);
+  // Back again: the same eight points.
+  const MovedSet back =
+      MoveSolutionSet(solved.system, {}, *moved.set_there, there, solved.parameters, options);
+  ASSERT_TRUE(back.set_there.has_value()) << back.failure;
+  for (const VectorXc& x : solved.solutions) EXPECT_GE(back.set_there->FindPoint(x), 0);
+  // A set one of whose points is no solution (moved by 1e-3) is not carried: refused.
+  SolutionSet doubled(solved.system, {}, 1e-8, 1);
+  doubled.InsertClass(solved.solutions[0], solved.parameters);
+  doubled.InsertClass(solved.solutions[1] + VectorXc::Constant(solved.solutions[1].size(), 1e-3),
+                      solved.parameters);
+  const MovedSet refused =
+      MoveSolutionSet(solved.system, {}, doubled, solved.parameters, there, options);
+  EXPECT_FALSE(refused.set_there.has_value());
+  EXPECT_FALSE(refused.failure.empty());
+}
+
 }  // namespace
 }  // namespace synth
