@@ -6,8 +6,9 @@ endif()
 
 if(TARGET synth_mechanisms AND TARGET synth_io)
   add_executable(mechanism_monodromy mechanism_monodromy.cc)
-  target_link_libraries(mechanism_monodromy PRIVATE synth_mechanisms synth_estimate synth_io
-                        synth_solver)
+  target_link_libraries(mechanism_monodromy PRIVATE synth_mechanism_catalog synth_estimate
+                        synth_io synth_solver yaml-cpp)
+  target_compile_definitions(mechanism_monodromy PRIVATE SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 if(TARGET synth_mechanisms AND TARGET synth_io)

@@ -14,8 +14,8 @@
 // SIGINT or SIGTERM stops the run after saving.
 #include "src/estimate/capture_recapture.h"
 #include "src/io/checkpoint.h"
-#include "src/mechanisms/fourbar.h"
-#include "src/mechanisms/watt1.h"
+#include "src/io/file_util.h"
+#include "src/mechanisms/mechanism.h"
 #include "src/solver/monodromy.h"
 
 #include <atomic>
@@ -28,6 +28,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+
+#include <yaml-cpp/yaml.h>
 
 namespace {
 
@@ -42,29 +44,40 @@ struct Problem {
   bool count_is_known = true;  // false: known_classes is an estimate
 };
 
+// A shipped task file per problem, with its known (or estimated) number of classes. The
+// family comes from the mechanism the task file names, through the registry; the run is at
+// the random complex start pair's parameters, not at the task.
+struct NamedProblem {
+  const char* name;
+  const char* task;
+  std::int64_t known_classes;
+  bool count_is_known;
+};
+// watt1-7b: the paper's count for seven poses, whose figure caption names pivot B as fixed
+// (its table says A); without Ω every solution is its own class. watt1-7 has no known count:
+// 17,400 is this project's estimate; watt1-8's 840,300 is the paper's estimate.
+constexpr NamedProblem kProblems[] = {{"alt", "tasks/alt-nine-points.yaml", 1442, true},
+                                      {"watt1-6", "tasks/watt1-six-poses.yaml", 5754, true},
+                                      {"watt1-7", "tasks/watt1-seven-poses.yaml", 17400, false},
+                                      {"watt1-7b", "tasks/watt1-seven-poses-b.yaml", 198614, true},
+                                      {"watt1-8", "tasks/watt1-eight-poses.yaml", 840300, false}};
+
 bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) {
   using namespace synth;
-  RandomStream rng(seed, 11);
-  if (name == "alt") {
-    FourBarProblem p = BuildFourBarProblem(FourBarVariant::kNinePoint);
-    *problem = {p.system, p.symmetries, MakeFourBarStartPair(FourBarVariant::kNinePoint, rng),
-                1442};
-    return true;
-  }
-  const std::pair<const char*, Watt1Variant> watt1[] = {
-      {"watt1-6", Watt1Variant::kSixPosesPivotsAB},
-      {"watt1-7", Watt1Variant::kSevenPosesPivotA},
-      {"watt1-7b", Watt1Variant::kSevenPosesPivotB},
-      {"watt1-8", Watt1Variant::kEightPoses}};
-  // watt1-7b: the paper's count for seven poses, whose figure caption names pivot B as fixed
-  // (its table says A); without Ω every solution is its own class. watt1-7 has no known
-  // count: 17,400 is this project's estimate; watt1-8's 840,300 is the paper's estimate.
-  const std::int64_t known[] = {5754, 17400, 198614, 840300};
-  for (int k = 0; k < 4; ++k) {
-    if (name != watt1[k].first) continue;
-    Watt1Problem p = BuildWatt1Problem(watt1[k].second);
-    *problem = {p.system, p.symmetries, MakeWatt1StartPair(watt1[k].second, rng), known[k],
-                k != 1 && k != 3};
+  for (const NamedProblem& named : kProblems) {
+    if (name != named.name) continue;
+    const std::string path = std::string(SYNTH_SOURCE_DIR) + "/" + named.task;
+    const Expected<std::string> text = ReadTextFile(path);
+    if (!text) return std::fprintf(stderr, "%s\n", ToString(text.error()).c_str()), false;
+    const YAML::Node root = YAML::Load(*text);
+    const Mechanism* mechanism = FindMechanism(root["mechanism"].as<std::string>(""));
+    if (!mechanism) return false;
+    const auto task = mechanism->ParseTask(*text, path);
+    if (!task) return std::fprintf(stderr, "%s\n", ToString(task.error()).c_str()), false;
+    MechanismFamily family = mechanism->Family(**task);
+    RandomStream rng(seed, 11);
+    *problem = {std::move(family.system), std::move(family.symmetries), family.make_start_pair(rng),
+                named.known_classes, named.count_is_known};
     return true;
   }
   return false;
