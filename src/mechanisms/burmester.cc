@@ -5,6 +5,7 @@
 #include "src/core/input_limits.h"
 #include "src/io/csv.h"
 #include "src/io/file_util.h"
+#include "src/mechanisms/fourbar_columns.h"
 #include "src/mechanisms/mechanism.h"
 #include "src/mechanisms/ranking.h"
 #include "src/report/candidate_drawing.h"
@@ -708,91 +709,32 @@ BurmesterSynthesis SynthesizeBurmester(const std::vector<VectorXc>& solutions,
 // ---- linkages.csv ----------------------------------------------------------------------------
 
 std::vector<std::string> BurmesterCsvHeader() {
-  return {"candidate",
-          "A_x",
-          "A_y",
-          "B_x",
-          "B_y",
-          "C_x",
-          "C_y",
-          "D_x",
-          "D_y",
-          "len_AC",
-          "len_BD",
-          "len_CD",
-          "len_CP",
-          "len_DP",
-          "len_AB",
-          "longest_link",
-          "link_ratio",
-          "size_ratio",
-          "footprint",
-          "input_link",
-          "grashof",
-          "circuit_defect",
-          "branch_defect",
-          "order_defect",
-          "transmission_min_deg",
-          "transmission_max_deg",
-          "grashof_other_input",
-          "defects_other_input",
-          "task_error",
-          "refine_status",
-          "refine_residual",
-          "certified",
-          "task_angle_error_deg",
-          "input_dyad",
-          "output_dyad"};
-}
-
-namespace {
-
-// "none", or the defects joined by '+' ("branch+order"), as the four-bar writes them.
-std::string DefectNames(const FourBarDefects& d) {
-  std::string names;
-  for (const auto& [present, name] : {std::pair{d.circuit, "circuit"},
-                                      std::pair{d.branch, "branch"}, std::pair{d.order, "order"}}) {
-    if (present) names += (names.empty() ? "" : "+") + std::string(name);
+  std::vector<std::string> columns = {"candidate"};
+  for (std::string& c : FourBarGeometryColumns()) columns.push_back(std::move(c));
+  for (std::string& c : FourBarDriveColumns()) columns.push_back(std::move(c));
+  for (const char* c : {"task_error", "refine_status", "refine_residual", "certified",
+                        "task_angle_error_deg", "input_dyad", "output_dyad"}) {
+    columns.push_back(c);
   }
-  return names.empty() ? "none" : names;
+  return columns;
 }
 
-}  // namespace
+namespace {}  // namespace
 
 std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate& c,
                                          double task_span, const std::string& certified) {
-  const MadeUpFourBar& m = c.linkage;
-  auto flag = [](bool value) { return std::string(value ? "true" : "false"); };
   std::vector<std::string> row = {std::to_string(candidate)};
-  for (const Eigen::Vector2d& joint : {m.A, m.B, m.C0, m.D0}) {
-    row.push_back(FormatNumber(joint.x()));
-    row.push_back(FormatNumber(joint.y()));
-  }
-  const std::array<double, 6> lengths = {(m.C0 - m.A).norm(),  (m.D0 - m.B).norm(),
-                                         (m.D0 - m.C0).norm(), (m.P0 - m.C0).norm(),
-                                         (m.P0 - m.D0).norm(), (m.B - m.A).norm()};
-  for (const double length : lengths) row.push_back(FormatNumber(length));
-  const double longest = c.LongestLink();
-  const double shortest = *std::min_element(lengths.begin(), lengths.end());
-  row.insert(row.end(), {FormatNumber(longest),
-                         FormatNumber(longest / shortest),
-                         FormatNumber(longest / task_span),
-                         FormatNumber(c.footprint),
-                         "AC",
-                         std::string(ToString(c.grashof)),
-                         flag(c.defects.circuit),
-                         flag(c.defects.branch),
-                         flag(c.defects.order),
-                         FormatNumber(Degrees(c.transmission.min_angle)),
-                         FormatNumber(Degrees(c.transmission.max_angle)),
-                         std::string(ToString(c.other_input_grashof)),
-                         DefectNames(c.other_input_defects),
-                         FormatNumber(c.defects.worst_task_error),
-                         c.refine_status,
-                         FormatNumber(c.refine_residual),
-                         certified,
-                         FormatNumber(Degrees(c.worst_angle_error)),
-                         std::to_string(c.input_dyad),
+  AppendFourBarGeometry(c.linkage, task_span, c.footprint, row);
+  AppendFourBarDrive({.input_bd = false,
+                      .grashof = c.grashof,
+                      .defects = &c.defects,
+                      .transmission = c.transmission,
+                      .other_grashof = c.other_input_grashof,
+                      .other_defects = &c.other_input_defects},
+                     row);
+  row.insert(row.end(), {FormatNumber(c.defects.worst_task_error), c.refine_status,
+                         FormatNumber(c.refine_residual), certified,
+                         FormatNumber(Degrees(c.worst_angle_error)), std::to_string(c.input_dyad),
                          std::to_string(c.output_dyad)});
   return row;
 }

@@ -17,6 +17,7 @@
 #include "src/io/csv.h"
 #include "src/io/task_file.h"
 #include "src/mechanisms/fourbar.h"
+#include "src/mechanisms/fourbar_columns.h"
 #include "src/mechanisms/mechanism.h"
 #include "src/mechanisms/ranking.h"
 #include "src/refine/refine.h"
@@ -122,12 +123,6 @@ std::string_view DiscardReason(const MadeUpFourBar& m, bool solved, std::string_
   return {};
 }
 
-// The links |AC|, |BD|, |CD|, |CP|, |DP|, |AB|.
-std::array<double, 6> LinkLengths(const MadeUpFourBar& m) {
-  return {(m.C0 - m.A).norm(),  (m.D0 - m.B).norm(),  (m.D0 - m.C0).norm(),
-          (m.P0 - m.C0).norm(), (m.P0 - m.D0).norm(), (m.B - m.A).norm()};
-}
-
 // The input link of a linkage of this type turns fully.
 bool TurnsFully(GrashofType type) {
   return type == GrashofType::kCrankRocker || type == GrashofType::kDoubleCrank;
@@ -151,17 +146,6 @@ InputAnalysis Analyse(const MadeUpFourBar& m, const std::vector<Eigen::Vector2d>
   return a;
 }
 
-// "none", or the defects joined by '+' ("branch+order").
-std::string DefectNames(const FourBarDefects& d) {
-  std::string names;
-  for (const auto& [present, name] : {std::pair{d.circuit, "circuit"},
-                                      std::pair{d.branch, "branch"}, std::pair{d.order, "order"}}) {
-    if (!present) continue;
-    names += (names.empty() ? "" : "+") + std::string(name);
-  }
-  return names.empty() ? "none" : names;
-}
-
 // A refined (or fitted), analysed four-bar.
 struct FourBarCandidate {
   int cognate_class = 0;
@@ -176,7 +160,7 @@ struct FourBarCandidate {
 
   const InputAnalysis& driven() const { return drive_bd ? input_bd : input_ac; }
   RankingKey Key(double task_span) const {
-    const std::array<double, 6> lengths = LinkLengths(linkage);
+    const std::array<double, 6> lengths = FourBarLinkLengths(linkage);
     const InputAnalysis& a = driven();
     return {.defect_free = a.defect_free(),
             .transmission_margin_deg = TransmissionMarginDeg(a.transmission),
@@ -199,7 +183,7 @@ std::string_view FailedFilter(const FourBarCandidate& c, const FourBarFilters& f
     }
   }
   if (filters.link_length) {
-    for (const double length : LinkLengths(m)) {
+    for (const double length : FourBarLinkLengths(m)) {
       if (!filters.link_length->Contains(length)) return "link_length";
     }
   }
@@ -401,39 +385,12 @@ std::string Flag(bool value) { return value ? "true" : "false"; }
 // The columns of linkages.csv (docs/outputs.md). grashof, the defects and the transmission
 // angle are those with input_link driving; *_other_input with the other ground link driving.
 std::vector<std::string> LinkageHeader(bool fitting) {
-  std::vector<std::string> columns = {"candidate",
-                                      "cognate_class",
-                                      "A_x",
-                                      "A_y",
-                                      "B_x",
-                                      "B_y",
-                                      "C_x",
-                                      "C_y",
-                                      "D_x",
-                                      "D_y",
-                                      "len_AC",
-                                      "len_BD",
-                                      "len_CD",
-                                      "len_CP",
-                                      "len_DP",
-                                      "len_AB",
-                                      "longest_link",
-                                      "link_ratio",
-                                      "size_ratio",
-                                      "footprint",
-                                      "input_link",
-                                      "grashof",
-                                      "circuit_defect",
-                                      "branch_defect",
-                                      "order_defect",
-                                      "transmission_min_deg",
-                                      "transmission_max_deg",
-                                      "grashof_other_input",
-                                      "defects_other_input",
-                                      "task_error",
-                                      "refine_status",
-                                      "refine_residual",
-                                      "certified"};
+  std::vector<std::string> columns = {"candidate", "cognate_class"};
+  for (std::string& c : FourBarGeometryColumns()) columns.push_back(std::move(c));
+  for (std::string& c : FourBarDriveColumns()) columns.push_back(std::move(c));
+  for (const char* c : {"task_error", "refine_status", "refine_residual", "certified"}) {
+    columns.push_back(c);
+  }
   if (fitting) {
     for (const char* column : {"P_x", "P_y", "fit_rms_error", "fit_max_error"}) {
       columns.push_back(column);
@@ -447,29 +404,22 @@ std::vector<std::string> LinkageHeader(bool fitting) {
 std::vector<std::string> LinkageRow(int candidate, int cognate_class, const FourBarCandidate& c,
                                     double task_span) {
   const MadeUpFourBar& m = c.linkage;
-  const std::array<double, 6> lengths = LinkLengths(m);
-  const double longest = *std::max_element(lengths.begin(), lengths.end());
-  const double shortest = *std::min_element(lengths.begin(), lengths.end());
   std::vector<std::string> row = {std::to_string(candidate), std::to_string(cognate_class)};
-  for (const Eigen::Vector2d& joint : {m.A, m.B, m.C0, m.D0}) {
-    row.push_back(FormatNumber(joint.x()));
-    row.push_back(FormatNumber(joint.y()));
-  }
-  for (double length : lengths) row.push_back(FormatNumber(length));
+  AppendFourBarGeometry(m, task_span, c.footprint, row);
   const InputAnalysis& a = c.driven();
   const InputAnalysis& other = c.drive_bd ? c.input_ac : c.input_bd;
+  AppendFourBarDrive({.input_bd = c.drive_bd,
+                      .grashof = a.grashof,
+                      .defects = &a.defects,
+                      .transmission = a.transmission,
+                      .other_grashof = other.grashof,
+                      .other_defects = &other.defects},
+                     row);
   const RefineSummary& refine = c.fit ? c.fit->summary : c.refine;
-  row.insert(
-      row.end(),
-      {FormatNumber(longest), FormatNumber(longest / shortest), FormatNumber(longest / task_span),
-       FormatNumber(c.footprint), c.drive_bd ? "BD" : "AC", std::string(ToString(a.grashof)),
-       Flag(a.defects.circuit), Flag(a.defects.branch), Flag(a.defects.order),
-       FormatNumber(Degrees(a.transmission.min_angle)),
-       FormatNumber(Degrees(a.transmission.max_angle)), std::string(ToString(other.grashof)),
-       DefectNames(other.defects),
-       FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error),
-       std::string(ToString(refine.termination)),
-       FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
+  row.insert(row.end(),
+             {FormatNumber(c.fit ? c.fit->max_error : a.defects.worst_task_error),
+              std::string(ToString(refine.termination)),
+              FormatNumber(c.fit ? c.fit->max_closure_error : c.refine.max_residual), c.certified});
   if (c.fit) {
     for (const double value : {m.P0.x(), m.P0.y(), c.fit->rms_error, c.fit->max_error}) {
       row.push_back(FormatNumber(value));
