@@ -719,7 +719,6 @@ std::vector<std::string> BurmesterCsvHeader() {
   return columns;
 }
 
-namespace {}  // namespace
 
 std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate& c,
                                          double task_span, const std::string& certified) {
