@@ -719,7 +719,6 @@ std::vector<std::string> BurmesterCsvHeader() {
   return columns;
 }
 
-
 std::vector<std::string> BurmesterCsvRow(int candidate, const BurmesterCandidate& c,
                                          double task_span, const std::string& certified) {
   std::vector<std::string> row = {std::to_string(candidate)};
