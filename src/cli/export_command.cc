@@ -67,7 +67,7 @@ int RunExport(const ExportArgs& args) {
 Command RegisterExport(CLI::App& app) {
   auto args = std::make_shared<ExportArgs>();
   CLI::App* sub = app.add_subcommand(
-      "export", "One candidate of a fourbar or watt1 run as JSON, DXF or CSV (docs/export.md)");
+      "export", "One candidate of a mechanism run as JSON, DXF or CSV (docs/export.md)");
   sub->add_option("DIR", args->directory, "Run directory of synth fourbar or watt1")->required();
   sub->add_option("--candidate", args->candidate, "The candidate (linkages.csv's candidate id)")
       ->check(CLI::NonNegativeNumber);
