@@ -24,20 +24,24 @@
 
 namespace synth::cli {
 
+// The defaults are the solver's and the estimators' own (one place each).
+inline const MonodromyOptions kSolverDefaults{};
+inline const EstimatorOptions kEstimatorDefaults{};
+
 struct MonodromyFlags {
-  std::uint64_t seed = 1;
-  int threads = 0;
+  std::uint64_t seed = kSolverDefaults.seed;
+  int threads = kSolverDefaults.threads;
   // Stop after at least stale_loops loops in a row with nothing new, once they bound the chance
   // of a missed class by stale_bound (MonodromyOptions::stale_miss_bound: the random-permutation
   // model, corrected by the catch rate the run's late loops showed).
-  int stale_loops = 2;
-  double stale_bound = 1e-3;
+  int stale_loops = kSolverDefaults.stale_loops;
+  double stale_bound = kSolverDefaults.stale_miss_bound;
   // MonodromyOptions::stale_min_paths: the stale loops must together track this many paths.
-  std::int64_t stale_min_paths = 256;
-  std::int64_t target_count = 0;
+  std::int64_t stale_min_paths = kSolverDefaults.stale_min_paths;
+  std::int64_t target_count = kSolverDefaults.target_count;
   double coverage = 0;
-  double time_limit = 0;
-  int window = 3;
+  double time_limit = kSolverDefaults.time_limit_seconds;
+  int window = kEstimatorDefaults.window;
   std::string linear_solver = "auto";  // auto, dense or block (TrackerOptions::linear_solver)
   bool quiet = false;
   bool mpi = false;  // per invocation: not stored in run.json
