@@ -61,17 +61,12 @@ bool Write(const std::string& path, const std::string& contents) {
 
 // Bad flag combinations and a missing directory; 0 when the arguments are usable.
 int CheckArgs(const DrawArgs& args) {
-  std::error_code ec;
-  if (!fs::is_directory(args.dir, ec)) {
-    std::fprintf(stderr, "%s: %s\n", args.dir.c_str(),
-                 fs::exists(args.dir, ec) ? "not a directory (expected a run directory)"
-                                          : "no such run directory");
-    return kExitBadInput;
-  }
+  if (!IsRunDirectory(args.dir)) return kExitBadInput;
   if (!args.out.empty() && args.top > 1) {
     std::fprintf(stderr, "--out names one file; it cannot be used with --top %d\n", args.top);
     return kExitBadInput;
   }
+  std::error_code ec;
   if (!args.out.empty() && fs::is_directory(args.out, ec)) {
     std::fprintf(stderr, "--out %s: is a directory; --out names the picture's file (such as %s)\n",
                  args.out.c_str(), (fs::path(args.out) / "candidate.svg").string().c_str());

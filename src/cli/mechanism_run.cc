@@ -225,8 +225,12 @@ void StoreInCache(const MechanismSetup& setup, const MonodromySolver& solver,
 
 // report.html (src/report/report.h) for the finished run. The run's results are in its CSV
 // files already, so a report that cannot be made is a warning, not a failed run.
-void WriteRunReport(const std::string& dir, const std::string& mechanism) {
+void WriteRunReport(const std::string& dir, const std::string& mechanism, int candidates) {
   if (!FindDrawing(mechanism)) return;  // a mechanism without drawings has no report
+  if (candidates == 0) {
+    std::fprintf(stderr, "report: not written, no candidates to show\n");
+    return;
+  }
   const Expected<ReportSummary> written = WriteReport(dir, FindDrawing);
   if (!written) {
     std::fprintf(stderr, "warning: report.html not written: %s\n",
@@ -288,7 +292,9 @@ int Finish(const std::string& dir, const MechanismSetup& setup, MonodromySolver&
       code = kExitRuntimeFailure;
     }
   }
-  if (code != kExitInterrupted) WriteRunReport(dir, setup.command);
+  if (code != kExitInterrupted) {
+    WriteRunReport(dir, setup.command, summary.value("linkages", 0));
+  }
   return code;
 }
 

@@ -20,13 +20,7 @@ struct ReportArgs {
 };
 
 int RunReport(const ReportArgs& args) {
-  std::error_code ec;
-  if (!fs::is_directory(args.dir, ec)) {
-    std::fprintf(stderr, "%s: %s\n", args.dir.c_str(),
-                 fs::exists(args.dir, ec) ? "not a directory (expected a run directory)"
-                                          : "no such run directory");
-    return kExitBadInput;
-  }
+  if (!IsRunDirectory(args.dir)) return kExitBadInput;
   Expected<ReportSummary> written = WriteReport(args.dir, FindDrawing, args.options);
   if (!written) {
     PrintErrors(written.error());

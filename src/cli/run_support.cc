@@ -103,6 +103,15 @@ CLI::Validator NonEmptyPathCheck() {
       "PATH", "PATH");
 }
 
+bool IsRunDirectory(const std::string& dir) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(dir, ec)) return true;
+  std::fprintf(stderr, "%s: %s\n", dir.c_str(),
+               std::filesystem::exists(dir, ec) ? "not a directory (expected a run directory)"
+                                                : "no such run directory");
+  return false;
+}
+
 CLI::Validator RowFilterCheck() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -42,6 +42,9 @@ CLI::Validator SecondsCheck();
 CLI::Validator CountCheck(std::int64_t max);
 // A non-empty path.
 CLI::Validator NonEmptyPathCheck();
+// Whether `dir` is a directory; otherwise says on stderr that there is no such run directory
+// (or that it is not a directory).
+bool IsRunDirectory(const std::string& dir);
 // A --filter expression (src/io/candidate_filter.h).
 CLI::Validator RowFilterCheck();
 

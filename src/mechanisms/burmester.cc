@@ -422,29 +422,6 @@ Normalisation NormalisationOf(const std::vector<Pose2>& poses, const BurmesterDy
   return n;
 }
 
-// Solves `problem` (dense QR, silent) and copies Ceres' report into `summary`.
-void RunLevenbergMarquardt(const RefineOptions& options, ceres::Problem& problem,
-                           RefineSummary& summary) {
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = options.function_tolerance;
-  solver.gradient_tolerance = options.gradient_tolerance;
-  solver.parameter_tolerance = options.parameter_tolerance;
-  solver.num_threads = options.num_threads;
-  solver.logging_type = ceres::SILENT;
-  ceres::Solver::Summary report;
-  ceres::Solve(solver, &problem, &report);
-  summary.termination = RefineTerminationOf(report.termination_type);
-  summary.message = report.message;
-  summary.iterations = report.num_successful_steps + report.num_unsuccessful_steps;
-  summary.num_parameters = report.num_parameters_reduced;
-  summary.num_residuals = report.num_residuals_reduced;
-  summary.initial_cost = report.initial_cost;
-  summary.final_cost = report.final_cost;
-  summary.seconds = report.total_time_in_seconds;
-}
-
 }  // namespace
 
 BurmesterDyadRefineResult RefineBurmesterDyad(const BurmesterDyad& initial,
@@ -478,7 +455,7 @@ BurmesterDyadRefineResult RefineBurmesterDyad(const BurmesterDyad& initial,
   }
   summary.scale = n.scale;
   summary.initial_max_residual = DyadLengthError(initial, poses);
-  RunLevenbergMarquardt(options, problem, summary);
+  SolveRefinement(options, problem, summary);
   result.dyad.ground = n.centre + n.scale * Eigen::Vector2d(ground[0], ground[1]);
   result.dyad.moving = n.centre + n.scale * Eigen::Vector2d(moving[0], moving[1]);
   summary.max_residual = DyadLengthError(result.dyad, poses);
@@ -599,7 +576,10 @@ std::optional<BurmesterCandidate> AnalyseCandidate(const BurmesterSynthesis& syn
 
 namespace {
 
-// Refines a decoded dyad, then again from the result rounded to 1e-8 of the task's extent.
+// Refines a decoded dyad, then again from the result rounded to 1e-8 of the task's extent
+// (the canonical refinement of src/mechanisms/ranking.h). A dyad has 4 unknowns and its first
+// refinements agree to about 1e-13 between runs, so this step is fine enough and keeps the
+// long dyads exact to the last digits (the four-bar path generator needs a coarser step).
 // Solutions found by different runs (seeds, threads) differ in their last bits, and so do their
 // first refinements; the second starts from the same rounded point in every run and so returns
 // the same bits, which makes the tables independent of the run.
@@ -607,19 +587,12 @@ BurmesterDyadRefineResult RefineTwice(const BurmesterDyad& decoded, const std::v
                                       const TaskExtent& extent, const RefineOptions& options) {
   const BurmesterDyadRefineResult first = RefineBurmesterDyad(decoded, poses, options);
   const double quantum = 1e-8 * extent.radius;
-  auto round = [quantum](double v) { return std::round(v / quantum) * quantum; };
+  auto round = [quantum](double v) { return RoundedTo(v, quantum); };
   BurmesterDyad start = first.dyad;
   if (!start.ground.allFinite() || !start.moving.allFinite()) return first;
   start.ground = start.ground.unaryExpr(round);
   start.moving = start.moving.unaryExpr(round);
-  // Ceres' default tolerances stop this second solve early (its start is already 1e-8 close);
-  // tighter ones let it run to the last bits.
-  RefineOptions polish = options;
-  polish.max_iterations = std::max(options.max_iterations, 200);
-  polish.function_tolerance = std::min(options.function_tolerance, 1e-20);
-  polish.gradient_tolerance = std::min(options.gradient_tolerance, 1e-20);
-  polish.parameter_tolerance = std::min(options.parameter_tolerance, 1e-18);
-  return RefineBurmesterDyad(start, poses, polish);
+  return RefineBurmesterDyad(start, poses, PolishingOptions(options));
 }
 
 // Decodes, refines and screens the real solutions (step 1 and 2 of docs/burmester.md); the

@@ -84,18 +84,11 @@ constexpr double kZeroLength = 1e-8;
 constexpr double kTooFar = 1e3;
 constexpr double kMaxResidual = 1e-8;
 constexpr double kMaxClosure = 1e-6;
-// The canonical refinement starts from the first one's joints rounded to this fraction of the
-// task's extent (and rotations to this absolute step). Runs differ in the first refinement by
-// up to 1e-7 of the extent on long, ill-conditioned linkages (2 of Alt's 282 four-bars), so
-// a finer step would round them apart; from this close the refinement converges to the same
-// four-bar every time.
+// The canonical refinement's step (ranking.h), a fraction of the task's extent (rotations: an
+// absolute step). Runs differ in the first refinement by up to 1e-7 of the extent on long,
+// ill-conditioned four-bars (2 of Alt's 282), so a finer step would round them apart; from
+// this close the refinement converges to the same four-bar every time.
 constexpr double kCanonicalQuantum = 1e-4;
-// The second refinement starts up to 1e-4 away from a solution: tighter stopping rules than the
-// defaults let it reach the residual of the first one on long, ill-conditioned links.
-const RefineOptions kPolishOptions{.max_iterations = 200,
-                                   .function_tolerance = 1e-20,
-                                   .gradient_tolerance = 1e-20,
-                                   .parameter_tolerance = 1e-18};
 // Two fitted four-bars closer than this (relative) are one, listed once.
 constexpr double kSameFit = 1e-6;
 
@@ -292,7 +285,7 @@ class FourBarPipeline {
       start = Relabelled(start);
     }
     const double quantum = kCanonicalQuantum * std::max(extent_.radius, 1e-300);
-    auto round = [quantum](double v) { return std::round(v / quantum) * quantum; };
+    auto round = [quantum](double v) { return RoundedTo(v, quantum); };
     for (Eigen::Vector2d* joint : {&start.A, &start.B, &start.C0, &start.D0, &start.P0}) {
       *joint = joint->unaryExpr(round);
     }
@@ -301,12 +294,11 @@ class FourBarPipeline {
     start.P0 = exact_.points.front();
     for (std::size_t j = 0; j < rotations.size() && j < first.coupler_rotations.size(); ++j) {
       const Complex theta = first.coupler_rotations[j];
-      rotations[j] = Complex(std::round(theta.real() / kCanonicalQuantum),
-                             std::round(theta.imag() / kCanonicalQuantum)) *
-                     kCanonicalQuantum;
+      rotations[j] = Complex(RoundedTo(theta.real(), kCanonicalQuantum),
+                             RoundedTo(theta.imag(), kCanonicalQuantum));
     }
     const FourBarRefineResult refined =
-        RefineFourBar(start, exact_.points, fixed_, kPolishOptions, rotations);
+        RefineFourBar(start, exact_.points, fixed_, PolishingOptions(), rotations);
     const std::string_view reason = DiscardReason(
         refined.linkage, refined.summary.max_residual <= kMaxResidual * extent_.radius,
         "not_refined", extent_);
@@ -379,8 +371,6 @@ class FourBarPipeline {
   FourBarCounts counts_;
   std::vector<MadeUpFourBar> fitted_;  // every usable fit so far, to list each once
 };
-
-std::string Flag(bool value) { return value ? "true" : "false"; }
 
 // The columns of linkages.csv (docs/outputs.md). grashof, the defects and the transmission
 // angle are those with input_link driving; *_other_input with the other ground link driving.

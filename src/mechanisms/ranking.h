@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 #include <vector>
@@ -31,6 +32,14 @@ double FootprintOf(const std::vector<std::vector<Eigen::Vector2d>>& frames);
 
 // a before b by x, then y, compared after rounding to 1e-9 relative to their size.
 bool CoordinatesBefore(const Eigen::Vector2d& a, const Eigen::Vector2d& b);
+
+// The canonical second refinement of a mechanism's candidates starts from the first one
+// rounded to a multiple of a step of the task's extent, and runs with PolishingOptions
+// (src/refine/refine.h): every run then refines from the same point and gets the same bits.
+// `value` rounded to a multiple of `quantum`.
+inline double RoundedTo(double value, double quantum) {
+  return std::round(value / quantum) * quantum;
+}
 
 // A linkage is compact when its longest link is at most this many times the task's span
 // (the task points' diameter): such linkages rank before larger ones.

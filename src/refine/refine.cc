@@ -171,28 +171,6 @@ double MaxAbsResidual(ceres::Problem& problem) {
   return largest;
 }
 
-void Solve(const RefineOptions& options, ceres::Problem& problem, RefineSummary& summary) {
-  ceres::Solver::Options solver;
-  solver.linear_solver_type = ceres::DENSE_QR;
-  solver.max_num_iterations = options.max_iterations;
-  solver.function_tolerance = options.function_tolerance;
-  solver.gradient_tolerance = options.gradient_tolerance;
-  solver.parameter_tolerance = options.parameter_tolerance;
-  solver.num_threads = options.num_threads;
-  solver.logging_type = ceres::SILENT;
-  solver.minimizer_progress_to_stdout = false;
-  ceres::Solver::Summary result;
-  ceres::Solve(solver, &problem, &result);
-  summary.termination = RefineTerminationOf(result.termination_type);
-  summary.message = result.message;
-  summary.iterations = result.num_successful_steps + result.num_unsuccessful_steps;
-  summary.num_parameters = result.num_parameters_reduced;
-  summary.num_residuals = result.num_residuals_reduced;
-  summary.initial_cost = result.initial_cost;
-  summary.final_cost = result.final_cost;
-  summary.seconds = result.total_time_in_seconds;
-}
-
 // ---- four-bar ---------------------------------------------------------------------------
 
 // One configuration of a four-bar: the crank angle and the coupler rotation from
@@ -409,7 +387,7 @@ FourBarRefineResult RefineFourBar(const MadeUpFourBar& initial,
 
   summary.scale = norm.scale;
   summary.initial_max_residual = norm.scale * MaxAbsResidual(problem);
-  Solve(options, problem, summary);
+  SolveRefinement(options, problem, summary);
   summary.max_residual = norm.scale * MaxAbsResidual(problem);
   summary.relative_residual = summary.max_residual / norm.scale;
 
@@ -489,7 +467,7 @@ FourBarFitResult FitFourBar(const MadeUpFourBar& initial,
     last = weight >= options.closure_weight;
     if (last) weight = options.closure_weight;
     RefineSummary stage;
-    Solve(options.solver, problem, stage);
+    SolveRefinement(options.solver, problem, stage);
     ++result.stages;
     summary.termination = stage.termination;
     summary.message = stage.message;
@@ -573,7 +551,7 @@ Watt1RefineResult RefineWatt1(const Watt1JointPositions& joints, const std::vect
 
   summary.scale = norm.scale;
   summary.initial_max_residual = norm.scale * MaxAbsResidual(problem);
-  Solve(options, problem, summary);
+  SolveRefinement(options, problem, summary);
   summary.max_residual = norm.scale * MaxAbsResidual(problem);
   summary.relative_residual = summary.max_residual / norm.scale;
 
@@ -584,6 +562,37 @@ Watt1RefineResult RefineWatt1(const Watt1JointPositions& joints, const std::vect
   result.rotations.assign(1, Watt1Rotations{0, 0, 0, 0});
   result.rotations.insert(result.rotations.end(), theta.begin(), theta.end());
   return result;
+}
+
+void SolveRefinement(const RefineOptions& options, ceres::Problem& problem,
+                     RefineSummary& summary) {
+  ceres::Solver::Options solver;
+  solver.linear_solver_type = ceres::DENSE_QR;
+  solver.max_num_iterations = options.max_iterations;
+  solver.function_tolerance = options.function_tolerance;
+  solver.gradient_tolerance = options.gradient_tolerance;
+  solver.parameter_tolerance = options.parameter_tolerance;
+  solver.num_threads = options.num_threads;
+  solver.logging_type = ceres::SILENT;
+  solver.minimizer_progress_to_stdout = false;
+  ceres::Solver::Summary result;
+  ceres::Solve(solver, &problem, &result);
+  summary.termination = RefineTerminationOf(result.termination_type);
+  summary.message = result.message;
+  summary.iterations = result.num_successful_steps + result.num_unsuccessful_steps;
+  summary.num_parameters = result.num_parameters_reduced;
+  summary.num_residuals = result.num_residuals_reduced;
+  summary.initial_cost = result.initial_cost;
+  summary.final_cost = result.final_cost;
+  summary.seconds = result.total_time_in_seconds;
+}
+
+RefineOptions PolishingOptions(RefineOptions options) {
+  options.max_iterations = std::max(options.max_iterations, 200);
+  options.function_tolerance = std::min(options.function_tolerance, 1e-20);
+  options.gradient_tolerance = std::min(options.gradient_tolerance, 1e-20);
+  options.parameter_tolerance = std::min(options.parameter_tolerance, 1e-18);
+  return options;
 }
 
 }  // namespace synth

@@ -54,6 +54,10 @@
 
 #include <ceres/types.h>
 
+namespace ceres {
+class Problem;
+}  // namespace ceres
+
 #include "src/core/types.h"
 #include "src/mechanisms/fourbar.h"
 #include "src/mechanisms/watt1.h"
@@ -207,5 +211,16 @@ Watt1RefineResult RefineWatt1(const Watt1JointPositions& joints, const std::vect
                               FixedPivots fixed,
                               const std::vector<Watt1Rotations>& initial_rotations,
                               const RefineOptions& options = {});
+
+// Solves `problem` with Levenberg–Marquardt (dense QR, silent) under `options` and copies
+// Ceres' report into `summary` (termination, message, iterations, sizes, costs, time); the
+// residuals are the caller's to fill in.
+void SolveRefinement(const RefineOptions& options, ceres::Problem& problem, RefineSummary& summary);
+
+// `options` with the stopping rules of a refinement that starts next to a solution (the
+// canonical second refinement of the mechanisms): at least 200 iterations and tolerances of
+// 1e-20 (cost and gradient) and 1e-18 (step), so that it runs to the last bits instead of
+// stopping at once.
+RefineOptions PolishingOptions(RefineOptions options = {});
 
 }  // namespace synth
