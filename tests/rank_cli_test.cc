@@ -59,5 +59,18 @@ TEST_F(RankCommand, AnUnknownColumnIsABadInputBeforeAnySolve) {
   EXPECT_NE(syntax.output.find("COLUMN OP VALUE"), std::string::npos) << syntax.output;
 }
 
+TEST_F(RankCommand, ABadCandidateIdIsRefusedByExportAndDrawNamingTheFlag) {
+  for (const char* command : {"export", "draw"}) {
+    for (const char* id : {"-3", "x"}) {
+      const CommandResult run =
+          RunSynth(std::string(command) + " " + Path("") + " --candidate " + id);
+      EXPECT_EQ(run.exit_code, 2) << command << " " << id;
+      EXPECT_NE(run.output.find(std::string("--candidate: '") + id + "' is not a candidate id"),
+                std::string::npos)
+          << run.output;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace synth::testing

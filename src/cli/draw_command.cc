@@ -123,10 +123,12 @@ Command RegisterDraw(CLI::App& app) {
   auto args = std::make_shared<DrawArgs>();
   CLI::App* sub = app.add_subcommand(
       "draw", "SVG pictures of the linkages of a run directory, still and animated");
-  sub->add_option("DIR", args->dir, "Run directory of synth fourbar (or watt1)")->required();
+  sub->add_option("DIR", args->dir,
+                  "Run directory of a mechanism run (synth fourbar, watt1, burmester)")
+      ->required();
   CLI::Option* candidate =
       sub->add_option("--candidate", args->candidate, "Draw this candidate (linkages.csv id)")
-          ->check(CLI::NonNegativeNumber);
+          ->check(CandidateIdCheck());
   CLI::Option* top =
       sub->add_option("--top", args->top, "Draw the first N candidates of linkages.csv")
           ->check(CLI::PositiveNumber);

@@ -70,7 +70,7 @@ Command RegisterExport(CLI::App& app) {
       "export", "One candidate of a mechanism run as JSON, DXF or CSV (docs/export.md)");
   sub->add_option("DIR", args->directory, "Run directory of synth fourbar or watt1")->required();
   sub->add_option("--candidate", args->candidate, "The candidate (linkages.csv's candidate id)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CandidateIdCheck());
   sub->add_option("--format", args->format, "json, dxf (R12 ASCII) or csv")
       ->check(CLI::IsMember({"json", "dxf", "csv"}));
   sub->add_option("--out", args->out,

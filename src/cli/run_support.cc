@@ -95,6 +95,17 @@ CLI::Validator CountCheck(std::int64_t max) {
       "1.." + std::to_string(max), "COUNT");
 }
 
+CLI::Validator CandidateIdCheck() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::optional<int> value = WholeInteger<int>(text);
+        if (value && *value >= 0) return {};
+        return "'" + text + "' is not a candidate id: expected an integer from 0 (linkages.csv's " +
+               "candidate column)";
+      },
+      "K", "K");
+}
+
 CLI::Validator NonEmptyPathCheck() {
   return CLI::Validator(
       [](std::string& text) -> std::string {

@@ -42,6 +42,8 @@ CLI::Validator SecondsCheck();
 CLI::Validator CountCheck(std::int64_t max);
 // A non-empty path.
 CLI::Validator NonEmptyPathCheck();
+// A candidate id of linkages.csv: an integer from 0.
+CLI::Validator CandidateIdCheck();
 // Whether `dir` is a directory; otherwise says on stderr that there is no such run directory
 // (or that it is not a directory).
 bool IsRunDirectory(const std::string& dir);
