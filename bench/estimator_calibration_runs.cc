@@ -1,4 +1,4 @@
-// estimator_calibration_runs NAME CLASSES DIR [NAME CLASSES DIR ...]
+// estimator_calibration_runs [--seeds FIRST-LAST] NAME CLASSES DIR [NAME CLASSES DIR ...]
 //
 // Coverage of the 95% intervals on real monodromy runs: for every problem NAME whose true class
 // count CLASSES is known, reads the loop logs DIR/*.csv (loops.csv of one run each, as
@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -26,7 +27,9 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: estimator_calibration_runs NAME CLASSES DIR [NAME CLASSES DIR ...]\n"
+    "usage: estimator_calibration_runs [--seeds FIRST-LAST] NAME CLASSES DIR [NAME CLASSES DIR "
+    "...]\n"
+    "  --seeds  read only DIR/<seed>.csv for FIRST <= seed <= LAST (default: every DIR/*.csv)\n"
     "  NAME     problem name for the table\n"
     "  CLASSES  its true number of solution classes\n"
     "  DIR      a folder of loop logs (loops.csv of one run each, any name ending .csv)\n";
@@ -35,16 +38,35 @@ struct Problem {
   std::string name;
   std::int64_t classes = 0;
   std::vector<synth::SimulatedLoop> loops;  // loops with S < classes, of every run
+  // The same loops with the likelihood-ratio interval of the hypergeometric model alone
+  // (dispersion 1), to show what the run's dispersion changes.
+  std::vector<synth::SimulatedLoop> plain_loops;
   int runs = 0;
   int incomplete_runs = 0;  // runs that ended with fewer than `classes` known
 };
 
-// Reads every DIR/*.csv into problem->loops (sorted by file name, so the order is stable).
-bool ReadRuns(const std::string& dir, Problem* problem) {
+// Seeds to read: every DIR/*.csv when `all`, else only DIR/<seed>.csv with first ≤ seed ≤ last.
+struct SeedRange {
+  bool all = true;
+  long long first = 0, last = 0;
+  bool Contains(const std::filesystem::path& file) const {
+    if (all) return true;
+    const std::string stem = file.stem().string();
+    long long seed = 0;
+    const auto [ptr, ec] = std::from_chars(stem.data(), stem.data() + stem.size(), seed);
+    return ec == std::errc() && ptr == stem.data() + stem.size() && first <= seed && seed <= last;
+  }
+};
+
+// Reads the DIR/*.csv in `seeds` into problem->loops (sorted by file name, so the order is
+// stable).
+bool ReadRuns(const std::string& dir, const SeedRange& seeds, Problem* problem) {
   std::vector<std::filesystem::path> files;
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(dir, error)) {
-    if (entry.path().extension() == ".csv") files.push_back(entry.path());
+    if (entry.path().extension() == ".csv" && seeds.Contains(entry.path())) {
+      files.push_back(entry.path());
+    }
   }
   if (error) {
     std::fprintf(stderr, "estimator_calibration_runs: %s: %s\n", dir.c_str(),
@@ -67,10 +89,23 @@ bool ReadRuns(const std::string& dir, Problem* problem) {
     }
     for (std::size_t k = 0; k < counts->size(); ++k) {
       if ((*counts)[k].started >= problem->classes) continue;
-      problem->loops.push_back(synth::SimulatedLoop{.run = problem->runs,
-                                                    .loop = static_cast<int>(k),
-                                                    .counts = (*counts)[k],
-                                                    .estimates = estimates[k]});
+      const synth::SimulatedLoop loop{.run = problem->runs,
+                                      .loop = static_cast<int>(k),
+                                      .counts = (*counts)[k],
+                                      .estimates = estimates[k]};
+      problem->loops.push_back(loop);
+      synth::SimulatedLoop plain = loop;
+      synth::Estimate& e = plain.estimates.likelihood;
+      e = synth::LikelihoodRatio(std::span(*counts).subspan(k, 1));
+      if (e.available) {  // floored at the known classes, as EstimateLoops does
+        const synth::LoopCounts& c = (*counts)[k];
+        const double known =
+            static_cast<double>(std::max(c.known_after, c.started + c.ended - c.recaptured));
+        e.value = std::max(e.value, known);
+        e.low = std::max(e.low, known);
+        e.high = std::max(e.high, e.low);
+      }
+      problem->plain_loops.push_back(plain);
     }
     ++problem->runs;
   }
@@ -88,10 +123,11 @@ std::string Cell(const synth::CoverageCount& count) {
 
 // Median of (high − low)/classes over the finite available intervals of the loops whose R lies
 // in [min, max); "—" when there are none, "∞" when most are unbounded.
-std::string MedianWidth(const Problem& problem, synth::Estimate synth::LoopEstimates::*which,
-                        std::int64_t min, std::int64_t max) {
+std::string MedianWidth(const Problem& problem, std::span<const synth::SimulatedLoop> loops,
+                        synth::Estimate synth::LoopEstimates::*which, std::int64_t min,
+                        std::int64_t max) {
   std::vector<double> widths;
-  for (const synth::SimulatedLoop& loop : problem.loops) {
+  for (const synth::SimulatedLoop& loop : loops) {
     const std::int64_t r = loop.counts.recaptured;
     const synth::Estimate& e = loop.estimates.*which;
     if (r < min || r >= max || !e.available) continue;
@@ -139,6 +175,28 @@ void PrintLikelihoodByFractionKnown(const Problem& problem) {
   std::printf("\n");
 }
 
+// One line per problem: the likelihood-ratio interval's coverage at R ≥ 5 with the run's
+// dispersion (what synth reports) and with dispersion 1, against the 93–97% band.
+void PrintSummary(std::span<const Problem> problems) {
+  const std::int64_t at_least_five[] = {5};
+  std::printf("### Likelihood-ratio interval at R ≥ 5, all problems\n\n");
+  std::printf(
+      "| problem | runs | loops | cover (as reported) | cover (dispersion 1) | in 93–97%% |\n");
+  std::printf("|---|---:|---:|---:|---:|---|\n");
+  for (const Problem& problem : problems) {
+    const double truth = static_cast<double>(problem.classes);
+    const synth::CoverageCount reported =
+        synth::TabulateCoverage(problem.loops, truth, at_least_five)[0].likelihood;
+    const synth::CoverageCount plain =
+        synth::TabulateCoverage(problem.plain_loops, truth, at_least_five)[0].likelihood;
+    const double rate = reported.Rate();
+    std::printf("| %s | %d | %lld | %.1f%% | %.1f%% | %s |\n", problem.name.c_str(), problem.runs,
+                static_cast<long long>(reported.available), 100.0 * rate, 100.0 * plain.Rate(),
+                reported.available > 0 && rate >= 0.93 && rate <= 0.97 ? "yes" : "no");
+  }
+  std::printf("\n");
+}
+
 void PrintProblem(const Problem& problem) {
   const double truth = static_cast<double>(problem.classes);
   const std::int64_t bucket_edges[] = {0, 5, 20};  // rows [0, 5), [5, 20), [20, ∞)
@@ -167,13 +225,22 @@ void PrintProblem(const Problem& problem) {
       {"Schnabel, window 3", &synth::CoverageRow::schnabel, &synth::LoopEstimates::schnabel},
       {"likelihood ratio", &synth::CoverageRow::likelihood, &synth::LoopEstimates::likelihood},
   };
-  for (const Column& c : columns) {
-    std::printf("| %s | %s | %s | %s | %s | %s, %s |\n", c.name, Cell(rows[2].*c.count).c_str(),
-                Cell(rows[1].*c.count).c_str(), Cell(five.*c.count).c_str(),
-                Cell(rows[0].*c.count).c_str(),
-                MedianWidth(problem, c.estimate, 20, synth::kNoUpperBound).c_str(),
-                MedianWidth(problem, c.estimate, 5, 20).c_str());
-  }
+  auto print_row = [&](const char* name, std::span<const synth::CoverageRow> by_r,
+                       const synth::CoverageRow& at_least,
+                       std::span<const synth::SimulatedLoop> loops, const Column& c) {
+    std::printf("| %s | %s | %s | %s | %s | %s, %s |\n", name, Cell(by_r[2].*c.count).c_str(),
+                Cell(by_r[1].*c.count).c_str(), Cell(at_least.*c.count).c_str(),
+                Cell(by_r[0].*c.count).c_str(),
+                MedianWidth(problem, loops, c.estimate, 20, synth::kNoUpperBound).c_str(),
+                MedianWidth(problem, loops, c.estimate, 5, 20).c_str());
+  };
+  for (const Column& c : columns) print_row(c.name, rows, five, problem.loops, c);
+  const std::vector<synth::CoverageRow> plain_rows =
+      synth::TabulateCoverage(problem.plain_loops, truth, bucket_edges);
+  const synth::CoverageRow plain_five =
+      synth::TabulateCoverage(problem.plain_loops, truth, at_least_five)[0];
+  print_row("likelihood ratio, dispersion 1", plain_rows, plain_five, problem.plain_loops,
+            columns[3]);
   std::printf("\n");
   PrintLikelihoodByFractionKnown(problem);
 }
@@ -181,12 +248,33 @@ void PrintProblem(const Problem& problem) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || (argc - 1) % 3 != 0) {
+  SeedRange seeds;
+  int first_arg = 1;
+  if (argc >= 3 && std::string_view(argv[1]) == "--seeds") {
+    const std::string_view range = argv[2];
+    const std::size_t dash = range.find('-');
+    const char* end = range.data() + range.size();
+    seeds.all = false;
+    bool ok = dash != std::string_view::npos;
+    if (ok) {
+      const auto [p1, e1] = std::from_chars(range.data(), range.data() + dash, seeds.first);
+      const auto [p2, e2] = std::from_chars(range.data() + dash + 1, end, seeds.last);
+      ok = e1 == std::errc() && p1 == range.data() + dash && e2 == std::errc() && p2 == end &&
+           seeds.first <= seeds.last;
+    }
+    if (!ok) {
+      std::fprintf(stderr, "estimator_calibration_runs: --seeds wants FIRST-LAST, got %s\n",
+                   argv[2]);
+      return 2;
+    }
+    first_arg = 3;
+  }
+  if (argc - first_arg < 3 || (argc - first_arg) % 3 != 0) {
     std::fputs(kUsage, stderr);
     return 2;
   }
   std::vector<Problem> problems;
-  for (int i = 1; i + 2 < argc; i += 3) {
+  for (int i = first_arg; i + 2 < argc; i += 3) {
     Problem problem;
     problem.name = argv[i];
     const std::string_view classes = argv[i + 1];
@@ -198,7 +286,7 @@ int main(int argc, char** argv) {
                    argv[i + 1]);
       return 2;
     }
-    if (!ReadRuns(argv[i + 2], &problem)) return 1;
+    if (!ReadRuns(argv[i + 2], seeds, &problem)) return 1;
     problems.push_back(std::move(problem));
   }
   std::printf(
@@ -206,5 +294,6 @@ int main(int argc, char** argv) {
       "of loops where the estimate was available in parentheses. Loops that started with every "
       "class known are left out.\n\n");
   for (const Problem& problem : problems) PrintProblem(problem);
+  PrintSummary(problems);
   return 0;
 }

@@ -22,7 +22,7 @@ seeds=${1:-50}
 dir=${2:-/tmp/estimator-calibration-runs}
 parallel=${3:-2}
 watt_seeds=${4:-10}
-synth=build/synth
+synth=${SYNTH:-build/synth}  # SYNTH=path runs another binary (one that a rebuild will not replace mid-run)
 table=build/bench/estimator_calibration_runs
 for binary in "$synth" "$table"; do
   [[ -x $binary ]] || { echo "missing $binary: build the synth and estimator_calibration_runs targets" >&2; exit 2; }

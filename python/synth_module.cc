@@ -219,6 +219,7 @@ py::dict LoopDict(const synth::LoopRecord& r, const synth::LoopEstimates& e) {
   const char* caveat =
       lr.interval_caveat != nullptr ? lr.interval_caveat : e.chapman.interval_caveat;
   loop["interval_note"] = caveat == nullptr ? "" : caveat;
+  loop["likelihood_dispersion"] = NumberOrNone(lr.available, e.likelihood_dispersion);
   return loop;
 }
 

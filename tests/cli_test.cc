@@ -140,9 +140,9 @@ TEST_F(CliTest, EstimateReproducesTheLoopLogOfARun) {
   ASSERT_TRUE(logged.has_value());
   ASSERT_EQ(recomputed->rows.size(), logged->rows.size());
   int compared = 0;
-  for (const char* column :
-       {"lp", "lp_low", "lp_high", "chapman", "chapman_low", "chapman_high", "schnabel",
-        "schnabel_low", "schnabel_high", "likelihood", "likelihood_low", "likelihood_high"}) {
+  for (const char* column : {"lp", "lp_low", "lp_high", "chapman", "chapman_low", "chapman_high",
+                             "schnabel", "schnabel_low", "schnabel_high", "likelihood",
+                             "likelihood_low", "likelihood_high", "likelihood_dispersion"}) {
     const int a = recomputed->Column(column);
     const int b = logged->Column(column);
     ASSERT_GE(a, 0);

@@ -110,7 +110,8 @@ def fourbar(task_yaml, progress=None, **options):
     progress: a callable given one dict per finished monodromy loop, with loops.csv's names:
     loop, started, ended, recaptured, new, failed, known_after, seconds, the loop's
     likelihood-ratio estimate of the number of classes (likelihood, likelihood_low,
-    likelihood_high: None where loops.csv leaves them empty) and interval_note, plus jumps.
+    likelihood_high, likelihood_dispersion: None where loops.csv leaves them empty) and
+    interval_note, plus jumps.
     It is called from this thread while the command works (a loop is seen within
     0.2 s of its checkpoint), and for any loops not yet reported when it returns; a run that
     starts warm from the solution cache has no loops. An exception it raises stops the command

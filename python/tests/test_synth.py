@@ -108,7 +108,8 @@ class FourBarFivePoints(unittest.TestCase):
         for loop, row in zip(self.loops, csv_rows(os.path.join(self.out, "loops.csv"))):
             for column in ("started", "ended", "recaptured", "new", "failed", "known_after"):
                 self.assertEqual(loop[column], int(row[column]), column)
-            for column in ("likelihood", "likelihood_low", "likelihood_high"):
+            for column in ("likelihood", "likelihood_low", "likelihood_high",
+                           "likelihood_dispersion"):
                 self.assertEqual(loop[column], float(row[column]) if row[column] else None)
             self.assertEqual(loop["interval_note"], row["interval_note"])
         self.assertEqual(self.loops[-1]["likelihood"], 36)

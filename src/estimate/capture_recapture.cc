@@ -149,8 +149,31 @@ Estimate Schnabel(std::span<const LoopCounts> window, double z) {
                                                  : 1 / upper_denominator};
 }
 
-Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z) {
+double RecaptureDispersion(std::span<const LoopCounts> earlier, double population) {
+  const double n = population;
+  double sum = 0;
+  int terms = 0;
+  for (const LoopCounts& loop : earlier) {
+    CheckCounts(loop, "RecaptureDispersion");
+    const double s = static_cast<double>(loop.started);
+    const double e = static_cast<double>(loop.ended);
+    const double r = static_cast<double>(loop.recaptured);
+    // A loop without recaptures is one of the run's first doublings, which every N fits; one
+    // with S or E at N has no spread to compare with.
+    if (loop.recaptured == 0 || !(n > s) || !(n > e)) continue;
+    const double mean = s * e / n;
+    const double variance = e * (s / n) * (1 - s / n) * (n - e) / (n - 1);
+    sum += (r - mean) * (r - mean) / variance;
+    ++terms;
+  }
+  if (terms == 0) return 1.0;
+  return std::max(kDispersionFloor, sum / terms);
+}
+
+Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z, double dispersion) {
   CheckZ(z, "LikelihoodRatio");
+  SYNTH_CHECK(std::isfinite(dispersion) && dispersion > 0, "LikelihoodRatio",
+              "dispersion = " + std::to_string(dispersion) + " must be finite and > 0");
   double floor = 0;
   std::int64_t sum_r = 0;
   for (const LoopCounts& loop : window) {
@@ -162,7 +185,7 @@ Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z) {
   // N̂: the first N ≥ floor from which ℓ decreases. On a tie ℓ(N) = ℓ(N + 1) the larger N is
   // taken, which for one loop gives the textbook ⌊S·E/R⌋.
   const double best = FirstTrue(floor, [&](double n) { return LogLikelihoodStep(window, n) < 0; });
-  const double threshold = RecaptureLogLikelihood(window, best) - z * z / 2;
+  const double threshold = RecaptureLogLikelihood(window, best) - z * z * dispersion / 2;
   auto inside = [&](double n) { return RecaptureLogLikelihood(window, n) >= threshold; };
   // Below N̂: the first N inside (ℓ increases up to N̂). Above: the last N inside.
   double low = best;
@@ -179,7 +202,12 @@ Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z) {
       low = above;
     }
   }
-  const double high = FirstTrue(best, [&](double n) { return !inside(n); }) - 1;
+  // Far beyond any solution count, and where lgamma's rounding (about 1e-2 at 2^40) still
+  // leaves the threshold test meaningful: an interval reaching it has no upper end yet.
+  constexpr double kNoUpperEnd = 1099511627776.0;  // 2^40
+  const double high = inside(std::max(kNoUpperEnd, best))
+                          ? std::numeric_limits<double>::infinity()
+                          : FirstTrue(best, [&](double n) { return !inside(n); }) - 1;
   return Estimate{.available = true, .value = best, .low = low, .high = high};
 }
 
@@ -199,6 +227,14 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
         .schnabel = Schnabel(rolling, options.z),
         .likelihood = LikelihoodRatio(loops.subspan(k, 1), options.z),
     };
+    if (e.likelihood.available) {
+      // The run's earlier loops, against this loop's estimate, say how far real loops spread
+      // beyond the hypergeometric model; the interval widens (or narrows) by that much.
+      e.likelihood_dispersion = RecaptureDispersion(loops.first(k), e.likelihood.value);
+      if (e.likelihood_dispersion != 1.0) {
+        e.likelihood = LikelihoodRatio(loops.subspan(k, 1), options.z, e.likelihood_dispersion);
+      }
+    }
     const double known = KnownFloor(loops[k]);
     const bool few = loops[k].recaptured < kMinTrustedRecaptures;
     for (Estimate* estimate : {&e.lincoln_petersen, &e.chapman, &e.likelihood, &e.schnabel}) {

@@ -27,9 +27,14 @@
 //                      and the interval is every integer N ≥ K with 2·(ℓ(N̂) − ℓ(N)) ≤ q, q the
 //                      χ²₁ quantile (3.841 = 1.96² for 95%). For one loop N̂ = ⌊S·E/R⌋. Not
 //                      available when Σ R_k = 0 (ℓ then grows towards its supremum as N → ∞).
-//                      On real runs at R ≥ 5 it covered N in 95.5–96.6% of the loops of the
-//                      four-bars and about 90% on cyclic-6 and dense quartics, where the normal
-//                      intervals reach 78–91% (docs/estimator-calibration.md).
+//                      Real loops spread their recaptures more than this model on some
+//                      problems (cyclic-6, dense quartics), less on others, so EstimateLoops
+//                      scales q by the dispersion φ the run's earlier loops show
+//                      (RecaptureDispersion): the quasi-likelihood interval
+//                      2·(ℓ(N̂) − ℓ(N)) ≤ φ·q. On real runs at R ≥ 5 it covered N in
+//                      93–97% of the loops of four problems, where the plain interval (φ = 1)
+//                      covered 88–96% and the normal intervals 78–91%
+//                      (docs/estimator-calibration.md).
 //
 // The paper uses a rolling window of the last w = 3 loops; the first loops use the min(w, k)
 // loops there are. Lincoln–Petersen and Chapman intervals collapse to a point whenever S = E = R
@@ -74,6 +79,9 @@ struct LoopEstimates {
   Estimate chapman;           // from this loop alone
   Estimate schnabel;          // from the rolling window ending at this loop
   Estimate likelihood;        // likelihood ratio from this loop alone: the one to read
+  // The dispersion φ its interval was computed with (RecaptureDispersion of the earlier loops
+  // at its estimate); 1 when it has no estimate or no earlier loop qualifies.
+  double likelihood_dispersion = 1;
 };
 
 struct EstimatorOptions {
@@ -97,9 +105,21 @@ Estimate Chapman(const LoopCounts& loop, double z = 1.96);
 Estimate Schnabel(std::span<const LoopCounts> window, double z = 1.96);
 
 // Likelihood-ratio estimate and interval over the given loops (the whole span is the window),
-// with the floor K = the largest known_after (or #S + #E − R) among them, and q = z².
-// Not available when the span is empty or Σ R = 0.
-Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z = 1.96);
+// with the floor K = the largest known_after (or #S + #E − R) among them, and q = z²·dispersion
+// (dispersion finite and > 0). Not available when the span is empty or Σ R = 0.
+Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z = 1.96,
+                         double dispersion = 1);
+
+// The dispersion of these loops' recaptures about the hypergeometric model at N = population:
+// the mean over the loops with R ≥ 1 and S, E < N of the Pearson statistic
+// (R − S·E/N)² / Var(R), Var(R) = E·(S/N)·(1 − S/N)·(N − E)/(N − 1), which is about 1 when the
+// loops act as random permutations. Floored at kDispersionFloor; 1 when no loop qualifies.
+// On recorded runs it averaged about 1.9 on cyclic-6 and dense quartics and 0.9 on four-bars.
+double RecaptureDispersion(std::span<const LoopCounts> earlier, double population);
+// A run whose few earlier loops happen to agree closely with an estimate must not shrink the
+// interval to nothing: below this the dispersion is not believed. 0.8 was chosen on 100
+// recorded runs per problem and checked on 100 others (docs/estimator-calibration.md).
+inline constexpr double kDispersionFloor = 0.8;
 
 // Below this many recaptures in a loop the single-loop intervals (Lincoln–Petersen, Chapman
 // and the likelihood ratio) are not trusted: on real runs they covered N in 22–92% of such
@@ -110,7 +130,8 @@ inline constexpr std::int64_t kMinTrustedRecaptures = 5;
 inline constexpr const char* kFewRecapturesCaveat = "R < 5";
 
 // The estimates after each loop k = 0, 1, ...: Lincoln–Petersen, Chapman and the likelihood
-// ratio from loop k, Schnabel over loops max(0, k − window + 1) .. k. Every lower end (and
+// ratio from loop k (its interval scaled by RecaptureDispersion of loops 0 .. k − 1 at its
+// estimate), Schnabel over loops max(0, k − window + 1) .. k. Every lower end (and
 // every estimate) is raised to the classes known after the loop (known_after, or
 // #S + #E − R), which N cannot be below,
 // and the single-loop intervals of a loop with fewer than kMinTrustedRecaptures recaptures

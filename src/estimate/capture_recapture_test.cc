@@ -272,7 +272,12 @@ TEST(EstimateLoops, CarriesTheLikelihoodIntervalAndItsCaveat) {
   ASSERT_EQ(estimates.size(), 2u);
   ExpectEstimate(estimates[0].likelihood, 4, 3, 39);
   EXPECT_STREQ(estimates[0].likelihood.interval_caveat, "R < 5");
-  ExpectEstimate(estimates[1].likelihood, 60, 40, 122);
+  // Loop 1's own interval is [40, 122] (MatchesHandComputedCasesWithManyRecapturesAndFailedPaths),
+  // but loop 0 recaptured its 1 of 2 where N̂ = 60 expects 4/60: Pearson
+  // (1 − 1/15)²/(2·(1/30)·(29/30)·(58/59)) = 13.7503, so q = 13.7503·3.8416 and the interval
+  // is [32, 9290] (a brute-force scan over N).
+  ExpectEstimate(estimates[1].likelihood, 60, 32, 9290);
+  EXPECT_NEAR(estimates[1].likelihood_dispersion, 13.750297265160524, 1e-9);
   EXPECT_EQ(estimates[1].likelihood.interval_caveat, nullptr);
   EXPECT_EQ(estimates[1].chapman.interval_caveat, nullptr);
   // Schnabel carries no caveat, even over the single recapture of loop 0. Its lower end at
@@ -283,6 +288,76 @@ TEST(EstimateLoops, CarriesTheLikelihoodIntervalAndItsCaveat) {
   // Lincoln–Petersen at loop 0 is 4 ± 1.96·√(3·3·1·1/(2²·3)) = [2.30, 5.70]: its lower end is
   // raised to the 3 classes known.
   EXPECT_EQ(estimates[0].lincoln_petersen.low, 3);
+}
+
+TEST(RecaptureDispersion, MatchesHandComputedPearsonStatistics) {
+  // At N = 20: S = E = 10, R = 7 has mean 5 and variance 10·(1/2)·(1/2)·10/19 = 25/19, so
+  // (7 − 5)²·19/25 = 3.04; R = 5 gives 0. Their mean is 1.52.
+  const std::vector<LoopCounts> two = {{10, 10, 7, 13}, {10, 10, 5, 15}};
+  EXPECT_NEAR(RecaptureDispersion(two, 20), 1.52, 1e-12);
+  // A loop without recaptures and one with S = N are left out; alone, R = 5 at its own N̂
+  // gives 0, raised to the floor.
+  const std::vector<LoopCounts> skipped = {{4, 4, 0, 8}, {20, 20, 20, 20}, {10, 10, 5, 15}};
+  EXPECT_EQ(RecaptureDispersion(skipped, 20), kDispersionFloor);
+  // No qualifying loop: the model's dispersion, 1.
+  EXPECT_EQ(RecaptureDispersion({}, 20), 1.0);
+  EXPECT_EQ(RecaptureDispersion(std::span(skipped).first(2), 20), 1.0);
+}
+
+TEST(LikelihoodRatio, ScalesTheThresholdByTheDispersion) {
+  // S = E = 10, R = 5: [15, 38] at q = 3.8416, wider at 2q, narrower at q/2 (brute force
+  // over N of 2·(ℓ(20) − ℓ(N)) ≤ φ·3.8416).
+  const LoopCounts loop{10, 10, 5, 15};
+  ExpectEstimate(LikelihoodRatio({&loop, 1}, 1.96, 1.0), 20, 15, 38);
+  const Estimate wide = LikelihoodRatio({&loop, 1}, 1.96, 2.0);
+  const Estimate narrow = LikelihoodRatio({&loop, 1}, 1.96, 0.5);
+  EXPECT_EQ(wide.value, 20);
+  EXPECT_GT(wide.high, 38);
+  EXPECT_LT(narrow.high, 38);
+  EXPECT_LE(wide.low, narrow.low);
+  // With a dispersion so large that the interval reaches 2^40, there is no upper end yet.
+  const LoopCounts one{6, 6, 1, 11};
+  EXPECT_EQ(LikelihoodRatio({&one, 1}, 1.96, 50.0).high, kInf);
+}
+
+TEST(EstimateLoops, DispersionMatchesHandComputedCasesWithZeroOneAndTwoRecaptures) {
+  // Values from a brute-force scan over N of the same formulas (hypergeometric log-likelihood,
+  // Pearson statistics of the earlier loops with R ≥ 1 at this loop's N̂, floor 0.8).
+  {
+    // Loops that agree with the model: the dispersion sits at its floor or near 1.
+    const std::vector<LoopCounts> loops = {{1, 1, 0, 2},  {2, 2, 0, 4},    {4, 4, 1, 7},
+                                           {7, 7, 2, 12}, {12, 12, 4, 20}, {20, 20, 9, 31}};
+    const std::vector<LoopEstimates> e = EstimateLoops(loops, EstimatorOptions{});
+    EXPECT_FALSE(e[0].likelihood.available);  // R = 0
+    EXPECT_FALSE(e[1].likelihood.available);
+    EXPECT_EQ(e[0].likelihood_dispersion, 1.0);
+    ExpectEstimate(e[2].likelihood, 16, 7, 216);  // R = 1, only R = 0 loops before: φ = 1
+    EXPECT_EQ(e[2].likelihood_dispersion, 1.0);
+    // R = 2: loop 2 at N̂ = 24 has Pearson (1 − 16/24)²/(4·(1/6)·(5/6)·(20/23)) = 0.23 → 0.8.
+    ExpectEstimate(e[3].likelihood, 24, 14, 90);
+    EXPECT_EQ(e[3].likelihood_dispersion, kDispersionFloor);
+    ExpectEstimate(e[4].likelihood, 36, 24, 79);
+    ExpectEstimate(e[5].likelihood, 44, 35, 68);
+    EXPECT_NEAR(e[5].likelihood_dispersion, 0.8634905254813555, 1e-12);
+  }
+  {
+    // An early loop that recaptured 2 of 4 where the later estimates expect far fewer: the
+    // run recaptures more than the model allows, and the intervals widen.
+    const std::vector<LoopCounts> loops = {{1, 1, 0, 2},  {2, 2, 0, 4},    {4, 4, 2, 6},
+                                           {6, 6, 1, 11}, {11, 11, 2, 20}, {20, 20, 9, 31}};
+    const std::vector<LoopEstimates> e = EstimateLoops(loops, EstimatorOptions{});
+    ExpectEstimate(e[2].likelihood, 8, 6, 29);
+    // R = 1 at N̂ = 36: (2 − 16/36)²/(4·(4/36)·(32/36)·(32/35)) = 6.69922.
+    EXPECT_NEAR(e[3].likelihood_dispersion, 6.699218750000001, 1e-12);
+    EXPECT_EQ(e[3].likelihood.value, 36);
+    EXPECT_EQ(e[3].likelihood.low, 11);  // the classes known
+    EXPECT_GT(e[3].likelihood.high, 2e6);
+    // R = 2 at N̂ = 60: the mean of 12.7181 (loop 2) and 0.3237 (loop 3).
+    EXPECT_NEAR(e[4].likelihood_dispersion, 6.5209216917219575, 1e-12);
+    ExpectEstimate(e[4].likelihood, 60, 20, 71025);
+    EXPECT_NEAR(e[5].likelihood_dispersion, 3.038603755595067, 1e-12);
+    ExpectEstimate(e[5].likelihood, 44, 31, 122);
+  }
 }
 
 TEST(EstimatorOptions, RejectsABadWindowOrZAndNamesTheField) {

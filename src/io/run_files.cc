@@ -18,11 +18,20 @@ void AppendEstimate(const Estimate& e, std::vector<std::string>& row) {
   row.push_back(FormatNumber(e.high));
 }
 
-const char* const kEstimateColumns[] = {"lp",           "lp_low",         "lp_high",
-                                        "chapman",      "chapman_low",    "chapman_high",
-                                        "schnabel",     "schnabel_low",   "schnabel_high",
-                                        "likelihood",   "likelihood_low", "likelihood_high",
-                                        "interval_note"};
+const char* const kEstimateColumns[] = {"lp",
+                                        "lp_low",
+                                        "lp_high",
+                                        "chapman",
+                                        "chapman_low",
+                                        "chapman_high",
+                                        "schnabel",
+                                        "schnabel_low",
+                                        "schnabel_high",
+                                        "likelihood",
+                                        "likelihood_low",
+                                        "likelihood_high",
+                                        "interval_note",
+                                        "likelihood_dispersion"};
 
 // The likelihood-ratio columns and the note: its interval ends are left empty where the
 // interval is not trusted, and interval_note says why (the other intervals share the caveat).
@@ -34,6 +43,7 @@ void AppendLikelihood(const LoopEstimates& e, std::vector<std::string>& row) {
   row.push_back(trusted ? FormatNumber(l.high) : "");
   const char* caveat = l.interval_caveat != nullptr ? l.interval_caveat : e.chapman.interval_caveat;
   row.push_back(caveat != nullptr ? caveat : "");
+  row.push_back(l.available ? FormatNumber(e.likelihood_dispersion) : "");
 }
 
 Error CsvError(const std::string& path, int line, const std::string& key, std::string message) {
