@@ -32,8 +32,8 @@
 //                      scales q by the dispersion φ the run's earlier loops show
 //                      (RecaptureDispersion): the quasi-likelihood interval
 //                      2·(ℓ(N̂) − ℓ(N)) ≤ φ·q. On real runs at R ≥ 5 it covered N in
-//                      93–97% of the loops of four problems, where the plain interval (φ = 1)
-//                      covered 88–96% and the normal intervals 78–91%
+//                      93.5–96.3% of the loops of four problems, where the plain interval
+//                      (φ = 1) covered 88.6–95.9% and the normal intervals 77–91%
 //                      (docs/estimator-calibration.md).
 //
 // The paper uses a rolling window of the last w = 3 loops; the first loops use the min(w, k)
@@ -114,7 +114,7 @@ Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z = 1.96,
 // the mean over the loops with R ≥ 1 and S, E < N of the Pearson statistic
 // (R − S·E/N)² / Var(R), Var(R) = E·(S/N)·(1 − S/N)·(N − E)/(N − 1), which is about 1 when the
 // loops act as random permutations. Floored at kDispersionFloor; 1 when no loop qualifies.
-// On recorded runs it averaged about 1.9 on cyclic-6 and dense quartics and 0.9 on four-bars.
+// On recorded runs its median was 1.4 on cyclic-6 and dense quartics and 1.0 on four-bars.
 double RecaptureDispersion(std::span<const LoopCounts> earlier, double population);
 // A run whose few earlier loops happen to agree closely with an estimate must not shrink the
 // interval to nothing: below this the dispersion is not believed. 0.8 was chosen on 100
@@ -122,8 +122,8 @@ double RecaptureDispersion(std::span<const LoopCounts> earlier, double populatio
 inline constexpr double kDispersionFloor = 0.8;
 
 // Below this many recaptures in a loop the single-loop intervals (Lincoln–Petersen, Chapman
-// and the likelihood ratio) are not trusted: on real runs they covered N in 22–92% of such
-// loops. Schnabel's kept 95–99% there on four problems and carries no caveat
+// and the likelihood ratio) are not trusted: on real runs they covered N in 19–93% of such
+// loops. Schnabel's kept 97–100% there on four problems and carries no caveat
 // (docs/estimator-calibration.md).
 inline constexpr std::int64_t kMinTrustedRecaptures = 5;
 // The interval_caveat of such an interval; it must say the same number.
