@@ -74,7 +74,9 @@ TEST(Soundness, KatsuraWithEveryCoefficientAParameterIsNotCalledComplete) {
     const nlohmann::json summary = ReadSummary(out);
     const int found = summary["solutions"].get<int>();
     EXPECT_LE(found, 1 << n);
-    if (found < (1 << n)) EXPECT_NE(run.exit_code, 0) << "n=" << n << ": " << run.output;
+    if (found < (1 << n)) {
+      EXPECT_NE(run.exit_code, 0) << "n=" << n << ": " << run.output;
+    }
     if (run.exit_code == 0) {
       EXPECT_EQ(found, 1 << n);
       EXPECT_EQ(summary["trace_test"]["scope"], "full");

@@ -17,6 +17,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <thread>
@@ -861,6 +862,12 @@ PencilProbeReport ReportProbe(const OtherSolutionsProbe& probe, const std::strin
   report.seconds = probe.seconds;
   report.paths = probe.search.paths_tracked;
   report.abandoned = probe.abandoned;
+  double started = 0, failed = 0;
+  for (const LoopRecord& loop : probe.search.loops) {
+    started += static_cast<double>(loop.started);
+    failed += static_cast<double>(loop.failed);
+  }
+  report.failure_rate = started > 0 ? failed / started : 0;
   if (!probe.reached) return report;
   const double known = static_cast<double>(report.known);
   if (probe.abandoned || probe.search.loops.empty()) {
@@ -907,6 +914,38 @@ bool SmallerOtherSet(const PencilProbeReport& a, const PencilProbeReport& b) {
   return a.estimate < b.estimate;
 }
 
+// Pencils whose estimates lie within this factor of the smallest are equally cheap; among
+// them the one whose probe lost the fewest paths is taken. Points that only failing paths
+// lead to are missing from a probe's estimate, which makes a pencil look cheaper than it is,
+// and from the test's search, which then fails: Boon's family had pencils whose probes lost
+// 5-10% of their paths and found 37 or 38 of 40 points, beside pencils that lost 1%.
+constexpr double kEquallyCheap = 1.1;
+
+// The probe of `reached` (indices into reports) the test uses: the fewest failed paths among
+// the near-cheapest (kEquallyCheap), then the smallest estimate; -1 when `reached` is empty.
+int ChoosePencil(const std::vector<PencilProbeReport>& reports, const std::vector<int>& reached) {
+  int smallest = -1;
+  for (int i : reached) {
+    if (smallest < 0 || SmallerOtherSet(reports[static_cast<std::size_t>(i)],
+                                        reports[static_cast<std::size_t>(smallest)])) {
+      smallest = i;
+    }
+  }
+  if (smallest < 0) return -1;
+  const double bound = kEquallyCheap * reports[static_cast<std::size_t>(smallest)].estimate;
+  if (!std::isfinite(bound)) return smallest;
+  int chosen = smallest;
+  for (int i : reached) {
+    const PencilProbeReport& r = reports[static_cast<std::size_t>(i)];
+    const PencilProbeReport& c = reports[static_cast<std::size_t>(chosen)];
+    if (r.estimate <= bound && (r.failure_rate < c.failure_rate ||
+                                (r.failure_rate == c.failure_rate && SmallerOtherSet(r, c)))) {
+      chosen = i;
+    }
+  }
+  return chosen;
+}
+
 std::string PencilName(const PencilProbeReport& probe) {
   return "direction " + probe.direction + ", form " + probe.form;
 }
@@ -922,11 +961,16 @@ void PrintProbe(const PencilProbeReport& report, std::size_t loops, int round) {
                  round + 1, PencilName(report).c_str(), static_cast<long long>(report.known),
                  report.seconds);
   } else {
+    char failures[64] = "";
+    if (report.failure_rate > 0) {
+      std::snprintf(failures, sizeof failures, ", %.2g%% of its paths failed",
+                    100 * report.failure_rate);
+    }
     std::fprintf(stderr,
                  "trace test (round %d): %s: W' about %.0f [%.0f, %.0f] (%lld found in %zu "
-                 "loops, %.1f s), predicted test %.0f s\n",
+                 "loops, %.1f s%s), predicted test %.0f s\n",
                  round + 1, PencilName(report).c_str(), report.estimate, report.low, report.high,
-                 static_cast<long long>(report.known), loops, report.seconds,
+                 static_cast<long long>(report.known), loops, report.seconds, failures,
                  report.predicted_seconds);
   }
 }
@@ -984,14 +1028,20 @@ PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base
     // which fewer recaptures do (the test's search starts from the probe's points anyway).
     OtherSolutionsProbeOptions tier_probe = probe_options;
     if (candidates.size() == 1) tier_probe.min_recaptured = kLoneProbeRecaptures;
+    std::vector<int> reached;  // the tier's probes that reached W', indices into reports
+    std::vector<TraceTestOptions> tier_options;
+    std::vector<std::vector<VectorXc>> tier_points;
+    int smallest = -1;
     for (const auto& [direction, form] : candidates) {
       TraceTestOptions options = base_options;
       std::string why;
       if (!ParsePencil(system, direction, form, &options, &why)) continue;
-      if (choice.chosen >= 0) {
-        const double best = (*reports)[static_cast<std::size_t>(choice.chosen)].estimate;
+      // Later probes stop once they know more points than a near-cheapest pencil could have.
+      tier_probe.abandon_above = 0;
+      if (smallest >= 0) {
+        const double best = (*reports)[static_cast<std::size_t>(smallest)].estimate;
         tier_probe.abandon_above =
-            std::isfinite(best) ? static_cast<std::int64_t>(std::ceil(best)) : 0;
+            std::isfinite(best) ? static_cast<std::int64_t>(std::ceil(kEquallyCheap * best)) : 0;
       }
       OtherSolutionsProbe probe =
           ProbeOtherSolutions(system, base, points, options, tier_probe, &InterruptFlag());
@@ -1001,14 +1051,23 @@ PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base
       if (progress) PrintProbe(report, probe.search.loops.size(), round);
       reports->push_back(report);
       const int index = static_cast<int>(reports->size()) - 1;
-      if (report.reached &&
-          (choice.chosen < 0 ||
-           SmallerOtherSet(report, (*reports)[static_cast<std::size_t>(choice.chosen)]))) {
-        choice.chosen = index;
-        choice.options = options;
-        choice.known_other = std::move(probe.points);
+      if (report.reached) {
+        if (smallest < 0 ||
+            SmallerOtherSet(report, (*reports)[static_cast<std::size_t>(smallest)])) {
+          smallest = index;
+        }
+        reached.push_back(index);
+        tier_options.push_back(std::move(options));
+        tier_points.push_back(std::move(probe.points));
       }
       if (InterruptFlag().load()) break;
+    }
+    const int chosen = ChoosePencil(*reports, reached);
+    for (std::size_t k = 0; k < reached.size(); ++k) {
+      if (reached[k] != chosen) continue;
+      choice.chosen = chosen;
+      choice.options = std::move(tier_options[k]);
+      choice.known_other = std::move(tier_points[k]);
     }
   }
   choice.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -1032,14 +1091,96 @@ PencilChoice ChooseByProbes(const PolynomialSystem& system, const VectorXc& base
 
 namespace {
 
-// Moves the set to a random complex point for the test (two tries), or leaves it at the task.
+// What SetAtHandover did.
+struct HandoverUse {
+  int moved = 0;        // classes moved from the task (no usable point at q)
+  int move_failed = 0;  // of those, moves that gave no new regular point
+  ParameterHomotopySummary move;
+  int completion_loops = 0;  // monodromy loops based at q for the points still missing
+  std::int64_t completion_paths = 0;
+};
+
+// The set at the monodromy's last loop point q (a random complex point). The classes whose
+// final segment q → p* was tracked in the last loop are solutions at q already (refined there);
+// the others are moved from the task; and where such a move fails (a nearly singular solution
+// at the task, which paths can reach but not leave: one of the 5754 six-pose Watt I points,
+// condition 7e19), monodromy loops based at q find the points still missing, up to
+// kCompletionLoops of them. Only the count matters at q: a complete set of distinct regular
+// solutions there, whichever class each came from. Null when it stays short or two points
+// coincide.
+std::optional<SolutionSet> SetAtHandover(const PolynomialSystem& system,
+                                         const std::vector<SymmetryMap>& symmetries,
+                                         const SolutionSet& set, const VectorXc& base,
+                                         const MonodromySolver::Handover& handover,
+                                         const MonodromyFlags& flags, HandoverUse* use) {
+  constexpr int kCompletionLoops = 3;
+  const ParameterHomotopyOptions options = HomotopyOptionsFor(flags);
+  const VectorXc& q = handover.parameters;
+  const std::vector<VectorXc>& points = *handover.points;
+  const Evaluator evaluator(system);
+  TrackerOptions tracker_options = options.tracker;
+  tracker_options.max_condition = options.max_condition;
+  Tracker tracker(evaluator, tracker_options);
+  SolutionSet there(system, symmetries, options.tolerance, options.seed);
+  // A regular point at q that is not there yet joins the set.
+  auto take = [&](const VectorXc& y, double condition) {
+    const double accuracy = AccuracyFromCondition(condition);
+    if (!(condition < options.max_condition) || there.FindClass(y, accuracy) >= 0) return false;
+    there.InsertClass(y, q, accuracy);
+    return true;
+  };
+  std::vector<VectorXc> to_move;
+  VectorXc x;
+  for (int c = 0; c < set.num_classes(); ++c) {
+    const VectorXc& point = points[static_cast<std::size_t>(c)];
+    bool taken = false;
+    if (point.size() == set.representative(c).size()) {
+      x = point;
+      const RefineResult refined = tracker.Refine(x, q, tracker_options.final_tolerance,
+                                                  tracker_options.max_refinement_iterations);
+      // Newton stalls at the rounding of a point with condition κ, about κ·ε, not at 1e-13.
+      const bool settled =
+          refined.converged || refined.last_update <= AccuracyFromCondition(refined.condition);
+      taken = settled && take(x, refined.condition);
+    }
+    if (!taken) to_move.push_back(set.representative(c));
+  }
+  use->moved = static_cast<int>(to_move.size());
+  if (!to_move.empty()) {
+    ParameterHomotopyResult moved =
+        TrackParameterHomotopy(system, symmetries, to_move, base, q, options, &InterruptFlag());
+    use->move = moved.summary;
+    for (const PathResult& path : moved.paths) {
+      if (path.status == PathStatus::kSuccess && take(path.x, path.condition)) continue;
+      ++use->move_failed;
+    }
+  }
+  if (there.num_points() < set.num_points() && !InterruptFlag().load()) {
+    MonodromyOptions completion = flags.ToOptions();
+    completion.target_count = set.num_points();
+    completion.max_loops = kCompletionLoops;
+    completion.seed = flags.seed + 0x5eed;
+    MonodromySolver solver(system, symmetries, completion);
+    std::vector<VectorXc> starts;
+    for (int c = 0; c < there.num_classes(); ++c) starts.push_back(there.representative(c));
+    const MonodromySummary summary = solver.Solve(q, starts, {}, &InterruptFlag());
+    use->completion_loops = static_cast<int>(summary.loops.size());
+    use->completion_paths = summary.paths_tracked;
+    if (solver.solutions().num_points() == set.num_points()) there = solver.solutions();
+  }
+  if (there.num_points() != set.num_points()) return std::nullopt;
+  return there;
+}
+
+// Moves the set to a random complex point for the test (two tries); when both fail, builds it
+// at the monodromy's last loop point if the solver left one (SetAtHandover); else leaves it at
+// the task. The fresh point comes first: at the last loop point Alt's first round lost 3
+// pencil paths (seed 1) where fresh points have passed every first round measured.
 void MoveForTraceTest(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
                       const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
-                      int round, bool progress, CertificationResult* out) {
-  // A path of the move that fails would send the test to the task, whose nearly degenerate
-  // solutions the pencil loses: another random point is worth its one homotopy. (It does
-  // not help where the same start fails whatever the target: one of the 5754 six-pose
-  // Watt I points failed for three points in a row.)
+                      const MonodromySolver::Handover& handover, int round, bool progress,
+                      CertificationResult* out) {
+  const bool has_handover = handover.points != nullptr;
   constexpr int kMoveAttempts = 2;
   for (int attempt = 0; attempt < kMoveAttempts && !out->moved; ++attempt) {
     const VectorXc point =
@@ -1068,11 +1209,50 @@ void MoveForTraceTest(const PolynomialSystem& system, const std::vector<Symmetry
     }
     out->move_message = moved.failure;
     if (progress) {
+      const char* next = attempt + 1 < kMoveAttempts ? "trying another point"
+                         : has_handover              ? "trying the last monodromy loop's point"
+                                                     : "testing at the task";
       std::fprintf(stderr,
                    "trace test (round %d): moving the set to a random complex point failed "
                    "(%s); %s\n",
-                   round + 1, out->move_message.c_str(),
-                   attempt + 1 < kMoveAttempts ? "trying another point" : "testing at the task");
+                   round + 1, out->move_message.c_str(), next);
+    }
+  }
+  if (!out->moved && has_handover) {
+    const auto t0 = std::chrono::steady_clock::now();
+    HandoverUse use;
+    std::optional<SolutionSet> there =
+        SetAtHandover(system, symmetries, set, base, handover, flags, &use);
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    out->move.paths +=
+        use.move.paths + use.move.retracked + use.move.detours + use.completion_paths;
+    out->move.wall_seconds += seconds;
+    char completion[120] = "";
+    if (use.completion_loops > 0) {
+      std::snprintf(completion, sizeof completion,
+                    ", %d monodromy loops there for the %d the move missed", use.completion_loops,
+                    use.move_failed);
+    }
+    if (there) {
+      out->point = "random";
+      out->moved_parameters = handover.parameters;
+      out->moved = std::move(there);
+      if (progress) {
+        std::fprintf(stderr,
+                     "trace test (round %d): the set at the last monodromy loop's random point "
+                     "(%d of %d classes moved there from the task%s; %.3g s)\n",
+                     round + 1, use.moved, set.num_classes(), completion, seconds);
+      }
+    } else {
+      out->move_message += "; the set could not be completed at the last monodromy loop's point";
+      if (progress) {
+        std::fprintf(stderr,
+                     "trace test (round %d): the set could not be completed at the last "
+                     "monodromy loop's point (%d classes moved from the task%s); testing at the "
+                     "task\n",
+                     round + 1, use.moved, completion);
+      }
     }
   }
   if (out->moved) out->move_message.clear();
@@ -1116,7 +1296,7 @@ std::string BudgetPrediction(const TraceTestResult& trace, const PencilProbeRepo
 void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
                      const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
                      const CertifyFlags& certify, int round, bool progress,
-                     CertificationResult* out) {
+                     CertificationResult* out, const MonodromySolver::Handover& handover) {
   out->point.clear();  // stays empty when the options are invalid
   out->move = {};
   out->move_message.clear();
@@ -1131,7 +1311,7 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
   }
   out->point = "task";
   if (certify.point == "random") {
-    MoveForTraceTest(system, symmetries, set, base, flags, round, progress, out);
+    MoveForTraceTest(system, symmetries, set, base, flags, handover, round, progress, out);
   }
   const SolutionSet& tested = out->moved ? *out->moved : set;
   std::vector<VectorXc> points;
@@ -1175,7 +1355,8 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
   out.requested = true;
   while (true) {
     RunTraceTestFor(solver.system(), solver.symmetries(), solver.solutions(),
-                    solver.base_parameters(), flags, certify, out.rounds, !flags.quiet, &out);
+                    solver.base_parameters(), flags, certify, out.rounds, !flags.quiet, &out,
+                    solver.LastHandover());
     if (out.point.empty()) return out;  // invalid --trace-direction or --trace-form
     ++out.rounds;
     if (!flags.quiet) {

@@ -114,6 +114,7 @@ struct PencilProbeReport {
   std::int64_t paths = 0;
   double predicted_seconds = 0;      // of the whole test, at the probe's speed
   double predicted_low_seconds = 0;  // the same at the interval's lower end
+  double failure_rate = 0;           // failed paths / paths started, over the probe's loops
 };
 
 struct CertificationResult {
@@ -171,10 +172,13 @@ MovedSet MoveSolutionSet(const PolynomialSystem& system, const std::vector<Symme
 // orbits hold the set's count, the test runs on the moved set. A pass there certifies the set at
 // the task too: the random fibre then has exactly that many points, and no fibre has more
 // isolated regular solutions (Morgan & Sommese 1989). Fills trace, point, move and moved.
+// With a `handover` from the monodromy solver that found the set, a set whose moves to fresh
+// random points fail is built at the last loop's point instead, where most classes are known
+// already (see SetAtHandover in monodromy_run.cc).
 void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryMap>& symmetries,
                      const SolutionSet& set, const VectorXc& base, const MonodromyFlags& flags,
                      const CertifyFlags& certify, int round, bool progress,
-                     CertificationResult* out);
+                     CertificationResult* out, const MonodromySolver::Handover& handover = {});
 
 // Runs the trace test on the solver's solution set; while it fails and rounds remain,
 // continues monodromy (resetting the stale count) and tests again. Then certifies every

@@ -206,6 +206,18 @@ VectorXc MonodromySolver::LoopPoint(int j) const {
   return q;
 }
 
+MonodromySolver::Handover MonodromySolver::LastHandover() const {
+  // A widened point (the long runs of small problems) is a worse place for a trace test than
+  // a fresh point at the base's scale: Boon's W' lost 2 of its 40 points at one 16 times as
+  // wide. Small problems move their whole set cheaply anyway.
+  if (loops_.empty() || handover_loop_ != static_cast<int>(loops_.size()) + 1 ||
+      static_cast<int>(handover_.size()) != solutions_->num_classes() ||
+      LoopPointWidening(handover_loop_) != 1.0) {
+    return {};
+  }
+  return Handover{LoopPoint(handover_loop_), &handover_};
+}
+
 MonodromySolver::Loop MonodromySolver::MakeLoop(int loop_index) const {
   return Loop{LoopPoint(loop_index), LoopPoint(loop_index + 1)};
 }

@@ -284,6 +284,17 @@ class MonodromySolver {
   // Paths are also handed to `remote` (not owned; null = local threads only).
   void SetRemoteTrackers(RemoteTrackers* remote) { remote_ = remote; }
 
+  // Where the last loop's final segments started: the random loop point q of the next loop and,
+  // for each class, the solution there from which the straight segment to p* reached it (empty
+  // where no path of the last loop did). `points` is null when there is no such set (no loop
+  // run yet, a state resumed without it, or a point on the widened scale of long runs). Valid
+  // until the solver runs again.
+  struct Handover {
+    VectorXc parameters;
+    const std::vector<VectorXc>* points = nullptr;
+  };
+  Handover LastHandover() const;
+
  private:
   struct Loop {
     VectorXc q1, q2;

@@ -184,6 +184,36 @@ TEST(Monodromy, ConsecutiveLoopsShareASegment) {
   EXPECT_LT(summary.segments_tracked, 5 * summary.paths_tracked / 2);
 }
 
+TEST(Monodromy, TheLastHandoverIsASetOfDistinctSolutionsAtTheNextLoopPoint) {
+  // The trace test runs on these points instead of moving the set from p*: each must solve
+  // F(x; q) = 0 at the handover's q, no two may coincide, and every class the last loop's final
+  // segments reached has one.
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const StartPair pair = AffineStartPairOf(system, 3);
+  MonodromySolver solver(system, {}, OptionsWith(3, 2));
+  EXPECT_EQ(solver.LastHandover().points, nullptr);  // before any loop
+  const MonodromySummary summary = solver.Solve(pair.p, {pair.x}, {});
+  ASSERT_EQ(summary.points, 64);
+  const MonodromySolver::Handover handover = solver.LastHandover();
+  ASSERT_NE(handover.points, nullptr);
+  ASSERT_EQ(handover.points->size(), 64u);
+  EXPECT_GT((handover.parameters - pair.p).norm(), 1e-3 * pair.p.norm());
+  const Evaluator evaluator(system);
+  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
+  VectorXc f(system.num_equations());
+  SolutionSet distinct(system, {}, 1e-8, 1);
+  int with_point = 0;
+  for (const VectorXc& x : *handover.points) {
+    if (x.size() == 0) continue;
+    ++with_point;
+    evaluator.Evaluate(x.data(), handover.parameters.data(), f.data(), ws);
+    EXPECT_LT(f.cwiseAbs().maxCoeff(), 1e-8 * std::max(1.0, x.cwiseAbs().maxCoeff()));
+    EXPECT_LT(distinct.FindClass(x), 0) << "two handover points coincide";
+    distinct.InsertClass(x, handover.parameters);
+  }
+  EXPECT_EQ(with_point, summary.loops.back().ended);
+}
+
 LoopRecord Loop(int loop, std::int64_t started, std::int64_t new_classes, std::int64_t failed) {
   LoopRecord r;
   r.loop = loop;
