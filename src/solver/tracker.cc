@@ -207,6 +207,23 @@ void Tracker::SolveNegated(const VectorXc& rhs, VectorXc& out) {
   solver_->SolveNegated(rhs, out);
 }
 
+// Condition of the scaled Jacobian R·J·W at x (jacobian_ must hold J(x)): columns weighted like
+// the norm (W = diag of max(1, |x_i|)), rows equilibrated. This measures the sensitivity of the
+// solution in the weighted norm the tracker uses, independent of the units of variables and
+// equations. Overwrites jacobian_ and the factorization.
+double Tracker::ScaledCondition(const VectorXc& x) {
+  UpdateWeights(x);
+  for (int j = 0; j < n_; ++j) jacobian_.col(j) *= weights_[j];
+  for (int i = 0; i < n_; ++i) {
+    double row2 = 0.0;
+    for (int j = 0; j < n_; ++j) row2 = std::max(row2, std::norm(jacobian_(i, j)));
+    if (row2 > 0) jacobian_.row(i) /= std::sqrt(row2);
+  }
+  if (!FactorJacobian()) return std::numeric_limits<double>::infinity();
+  const double rcond = solver_->ReciprocalCondition();
+  return rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
+}
+
 RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance, int max_iterations) {
   RefineResult result;
   UpdateWeights(x);
@@ -229,22 +246,7 @@ RefineResult Tracker::Refine(VectorXc& x, const VectorXc& p, double tolerance, i
   }
   EvaluateJacobian(x, p);
   result.residual = f_.cwiseAbs().maxCoeff();
-  // Condition of the scaled Jacobian R·J·W: columns weighted like the norm (W = diag of
-  // max(1, |x_i|)), rows equilibrated. This measures the sensitivity of the solution in the
-  // weighted norm the tracker uses, independent of the units of variables and equations.
-  UpdateWeights(x);
-  for (int j = 0; j < n_; ++j) jacobian_.col(j) *= weights_[j];
-  for (int i = 0; i < n_; ++i) {
-    double row2 = 0.0;
-    for (int j = 0; j < n_; ++j) row2 = std::max(row2, std::norm(jacobian_(i, j)));
-    if (row2 > 0) jacobian_.row(i) /= std::sqrt(row2);
-  }
-  if (FactorJacobian()) {
-    const double rcond = solver_->ReciprocalCondition();
-    result.condition = rcond > 0 ? 1.0 / rcond : std::numeric_limits<double>::infinity();
-  } else {
-    result.condition = std::numeric_limits<double>::infinity();
-  }
+  result.condition = ScaledCondition(x);
   return result;
 }
 
@@ -288,9 +290,12 @@ void Tracker::Track(const VectorXc& start, const VectorXc& p0, const VectorXc& p
       ok = update < 1e-8;
     }
     if (!ok && factored && update < 1e-4) {
-      const double rcond = solver_->ReciprocalCondition();
-      ok = rcond > 0 && 1.0 / rcond <= o.max_condition &&
-           update <= AccuracyFromCondition(1.0 / rcond);
+      // The condition in the tracker's weighted norm, as endpoints are judged: a start that a
+      // path ended at must be one a path can leave (a W′ point of norm 3e8 of the six-pose
+      // Watt I pencil failed the unscaled condition).
+      EvaluateJacobian(x_, p0);
+      const double condition = ScaledCondition(x_);
+      ok = condition <= o.max_condition && update <= AccuracyFromCondition(condition);
     }
     if (!ok) {
       result.status = PathStatus::kStartNotASolution;

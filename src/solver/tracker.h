@@ -178,6 +178,8 @@ class Tracker {
   void UpdateWeights(const VectorXc& x);
   void SolveNegated(const VectorXc& rhs, VectorXc& out);        // out = -J^{-1} rhs
   void EvaluateJacobian(const VectorXc& x, const VectorXc& p);  // f_, jacobian_
+  // 1-norm condition estimate of the row-equilibrated, column-weighted jacobian_ at x.
+  double ScaledCondition(const VectorXc& x);
   void EvaluateResidual(const VectorXc& x, const VectorXc& p);  // f_
   bool FactorJacobian();
 
