@@ -36,7 +36,7 @@ problems=(
   "dense-3-quartics|64|solve tasks/dense-3-quartics.yaml"
 )
 if ((watt_seeds > 0)); then
-  problems+=("watt1-six-poses|5754|watt1 tasks/watt1-six-poses.yaml --no-cache --target-count 5754")
+  problems+=("watt1-six-poses|5754|watt1 tasks/watt1-six-poses.yaml --no-cache --no-certify --target-count 5754")
 fi
 
 # One run: problem name, command, seed. Keeps only loops.csv.

@@ -2,7 +2,8 @@
 # Watt I, six poses with both ground pivots given, at the real task of a made-up six-bar
 # (tasks/watt1-six-poses.yaml): runs `synth watt1`, then checks the count (5754; Plecnik,
 # McCarthy & Wampler 2014) and that the made-up six-bar is a row of linkages.csv with joints
-# within 1e-8 relative. Prints wall and CPU time.
+# within 1e-8 relative. Prints wall and CPU time of the solve (--no-certify: the certified run
+# is measured in docs/certificates.md).
 #
 #   bench/watt1_made_up.sh [seed] [threads]     (from the repository root, after building)
 set -euo pipefail
@@ -10,7 +11,8 @@ seed=${1:-1}
 threads=${2:-2}
 out=$(mktemp -d)/watt1-six
 /usr/bin/time -f "wall %e s, cpu %U s user + %S s system" \
-  build/synth watt1 tasks/watt1-six-poses.yaml --seed "$seed" --threads "$threads" --out "$out"
+  build/synth watt1 tasks/watt1-six-poses.yaml --seed "$seed" --threads "$threads" --no-certify \
+    --out "$out"
 solutions=$(grep -o '"solutions": [0-9]*' "$out/summary.json" | grep -o '[0-9]*$')
 echo "solutions: $solutions (expected 5754)"
 # The made-up six-bar (see the task file): A B C D E F G at pose 1.

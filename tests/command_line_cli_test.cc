@@ -90,7 +90,7 @@ TEST_F(CommandLineTest, AWatt1ExportCarriesItsTaskFrameOnLink5) {
   const std::string run = Path("watt1");
   const std::string task = std::string(SYNTH_SOURCE_DIR) + "/tasks/watt1-six-poses.yaml";
   const CommandResult solved =
-      RunSynth("watt1 " + task + " --quiet --seed 3 --target-count 200 --out " + run);
+      RunSynth("watt1 " + task + " --quiet --seed 3 --target-count 200 --no-certify --out " + run);
   ASSERT_EQ(solved.exit_code, 0) << solved.output;
   const CommandResult exported = RunSynth("export " + run + " --format json --out -");
   ASSERT_EQ(exported.exit_code, 0) << exported.output;

@@ -47,7 +47,8 @@ TEST(Watt1Command, RejectsAPoseCountThatIsNotAnExactProblemWithItsPosition) {
 TEST(Watt1Command, SixPosesWriteTheCognatePivotColumnsAndTheLoopLog) {
   const fs::path out = TempDir("six") / "out";
   const CommandResult run = RunSynth("watt1 " + TaskPath("watt1-six-poses.yaml") +
-                                     " --quiet --seed 3 --target-count 30 --out " + out.string());
+                                     " --quiet --seed 3 --target-count 30 --no-certify --out " +
+                                     out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json summary = ReadSummary(out);
   EXPECT_EQ(summary["mechanism"], "watt1");
@@ -72,7 +73,8 @@ TEST(Watt1Command, SevenPosesRunModuloTheCognateAndResume) {
   const fs::path out = TempDir("seven") / "out";
   // Stopped by its time limit long before the ~34,900 solutions, so the resumed run has work.
   const CommandResult run = RunSynth("watt1 " + TaskPath("watt1-seven-poses.yaml") +
-                                     " --quiet --seed 2 --time-limit 1 --out " + out.string());
+                                     " --quiet --seed 2 --time-limit 1 --no-certify --out " +
+                                     out.string());
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json first = ReadSummary(out);
   EXPECT_EQ(first["termination"], "time_limit");

@@ -223,7 +223,7 @@ class Watt1MechanismImpl final : public Mechanism {
     return "Every Watt I six-bar whose end-effector link passes through the task poses";
   }
   std::string_view example_task() const override { return "tasks/watt1-six-poses.yaml"; }
-  bool certify_by_default() const override { return false; }
+  bool certify_by_default() const override { return true; }
 
   Expected<std::unique_ptr<const MechanismTask>> ParseTask(std::string_view text,
                                                            const std::string& path) const override {
