@@ -84,6 +84,8 @@ bool ReadRuns(const std::string& dir, const SeedRange& seeds, Problem* problem) 
     }
     const std::vector<synth::LoopEstimates> estimates =
         synth::EstimateLoops(*counts, synth::EstimatorOptions{});
+    const std::vector<synth::LoopEstimates> plain_estimates =
+        synth::EstimateLoops(*counts, synth::EstimatorOptions{.scale_by_dispersion = false});
     if (counts->empty() || counts->back().known_after < problem->classes) {
       ++problem->incomplete_runs;
     }
@@ -95,16 +97,7 @@ bool ReadRuns(const std::string& dir, const SeedRange& seeds, Problem* problem) 
                                       .estimates = estimates[k]};
       problem->loops.push_back(loop);
       synth::SimulatedLoop plain = loop;
-      synth::Estimate& e = plain.estimates.likelihood;
-      e = synth::LikelihoodRatio(std::span(*counts).subspan(k, 1));
-      if (e.available) {  // floored at the known classes, as EstimateLoops does
-        const synth::LoopCounts& c = (*counts)[k];
-        const double known =
-            static_cast<double>(std::max(c.known_after, c.started + c.ended - c.recaptured));
-        e.value = std::max(e.value, known);
-        e.low = std::max(e.low, known);
-        e.high = std::max(e.high, e.low);
-      }
+      plain.estimates = plain_estimates[k];
       problem->plain_loops.push_back(plain);
     }
     ++problem->runs;

@@ -17,7 +17,6 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <limits>
 #include <thread>
@@ -1225,8 +1224,9 @@ void MoveForTraceTest(const PolynomialSystem& system, const std::vector<Symmetry
         SetAtHandover(system, symmetries, set, base, handover, flags, &use);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    out->move.paths +=
-        use.move.paths + use.move.retracked + use.move.detours + use.completion_paths;
+    out->move.paths += use.move.paths + use.completion_paths;
+    out->move.retracked += use.move.retracked;
+    out->move.detours += use.move.detours;
     out->move.wall_seconds += seconds;
     char completion[120] = "";
     if (use.completion_loops > 0) {

@@ -170,10 +170,14 @@ double RecaptureDispersion(std::span<const LoopCounts> earlier, double populatio
   return std::max(kDispersionFloor, sum / terms);
 }
 
-Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z, double dispersion) {
+namespace {
+
+// LikelihoodRatio with the dispersion taken at the estimate, dispersion_at(N̂), which is also
+// stored in *dispersion (the estimate does not depend on it, so it is found once).
+template <typename DispersionAt>
+Estimate ScaledLikelihoodRatio(std::span<const LoopCounts> window, double z,
+                               DispersionAt dispersion_at, double* dispersion) {
   CheckZ(z, "LikelihoodRatio");
-  SYNTH_CHECK(std::isfinite(dispersion) && dispersion > 0, "LikelihoodRatio",
-              "dispersion = " + std::to_string(dispersion) + " must be finite and > 0");
   double floor = 0;
   std::int64_t sum_r = 0;
   for (const LoopCounts& loop : window) {
@@ -185,7 +189,10 @@ Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z, double di
   // N̂: the first N ≥ floor from which ℓ decreases. On a tie ℓ(N) = ℓ(N + 1) the larger N is
   // taken, which for one loop gives the textbook ⌊S·E/R⌋.
   const double best = FirstTrue(floor, [&](double n) { return LogLikelihoodStep(window, n) < 0; });
-  const double threshold = RecaptureLogLikelihood(window, best) - z * z * dispersion / 2;
+  *dispersion = dispersion_at(best);
+  SYNTH_CHECK(std::isfinite(*dispersion) && *dispersion > 0, "LikelihoodRatio",
+              "dispersion = " + std::to_string(*dispersion) + " must be finite and > 0");
+  const double threshold = RecaptureLogLikelihood(window, best) - z * z * *dispersion / 2;
   auto inside = [&](double n) { return RecaptureLogLikelihood(window, n) >= threshold; };
   // Below N̂: the first N inside (ℓ increases up to N̂). Above: the last N inside.
   double low = best;
@@ -211,6 +218,14 @@ Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z, double di
   return Estimate{.available = true, .value = best, .low = low, .high = high};
 }
 
+}  // namespace
+
+Estimate LikelihoodRatio(std::span<const LoopCounts> window, double z, double dispersion) {
+  double used = 0;
+  return ScaledLikelihoodRatio(
+      window, z, [dispersion](double) { return dispersion; }, &used);
+}
+
 std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
                                          const EstimatorOptions& options) {
   std::string why;
@@ -221,20 +236,20 @@ std::vector<LoopEstimates> EstimateLoops(std::span<const LoopCounts> loops,
   for (std::size_t k = 0; k < loops.size(); ++k) {
     const std::size_t first = k + 1 >= window ? k + 1 - window : 0;
     const std::span<const LoopCounts> rolling = loops.subspan(first, k + 1 - first);
+    // The run's earlier loops, against this loop's estimate, say how far real loops spread
+    // beyond the hypergeometric model; the interval widens (or narrows) by that much.
+    auto dispersion_at = [&](double estimate) {
+      return options.scale_by_dispersion ? RecaptureDispersion(loops.first(k), estimate) : 1.0;
+    };
+    double dispersion = 1;
     LoopEstimates e{
         .lincoln_petersen = LincolnPetersen(loops[k], options.z),
         .chapman = Chapman(loops[k], options.z),
         .schnabel = Schnabel(rolling, options.z),
-        .likelihood = LikelihoodRatio(loops.subspan(k, 1), options.z),
+        .likelihood =
+            ScaledLikelihoodRatio(loops.subspan(k, 1), options.z, dispersion_at, &dispersion),
     };
-    if (e.likelihood.available) {
-      // The run's earlier loops, against this loop's estimate, say how far real loops spread
-      // beyond the hypergeometric model; the interval widens (or narrows) by that much.
-      e.likelihood_dispersion = RecaptureDispersion(loops.first(k), e.likelihood.value);
-      if (e.likelihood_dispersion != 1.0) {
-        e.likelihood = LikelihoodRatio(loops.subspan(k, 1), options.z, e.likelihood_dispersion);
-      }
-    }
+    e.likelihood_dispersion = e.likelihood.available ? dispersion : 1;
     const double known = KnownFloor(loops[k]);
     const bool few = loops[k].recaptured < kMinTrustedRecaptures;
     for (Estimate* estimate : {&e.lincoln_petersen, &e.chapman, &e.likelihood, &e.schnabel}) {

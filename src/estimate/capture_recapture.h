@@ -89,6 +89,9 @@ struct EstimatorOptions {
   int window = 3;
   // Normal quantile of the intervals: 1.96 gives 95% intervals. Must be finite and > 0.
   double z = 1.96;
+  // Scale the likelihood-ratio interval by RecaptureDispersion of the earlier loops (false:
+  // the hypergeometric model's own interval, dispersion 1; for comparisons).
+  bool scale_by_dispersion = true;
 
   // True when the options are usable; otherwise false with the bad field named in *why.
   bool Validate(std::string* why) const;
