@@ -17,6 +17,13 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# libqd (double-double) for the certificates' double-double retry. Debian ships no CMake
+# package for it, and its qd.pc names an include directory that does not exist.
+find_path(QD_INCLUDE_DIR qd/dd_real.h REQUIRED)
+find_library(QD_LIBRARY qd REQUIRED)
+add_library(synth_qd INTERFACE)
+target_include_directories(synth_qd SYSTEM INTERFACE ${QD_INCLUDE_DIR})
+target_link_libraries(synth_qd INTERFACE ${QD_LIBRARY})
 find_package(CLI11 QUIET)
 if(NOT CLI11_FOUND)
   find_path(CLI11_INCLUDE_DIR CLI/CLI.hpp REQUIRED)

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libyaml-cpp-dev libcli11-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev libbenchmark-dev libtinyxml2-dev libceres-dev
   libopenmpi-dev openmpi-bin
+  libqd-dev
   python3-ezdxf
   chromium
   python3-dev pybind11-dev python3-numpy

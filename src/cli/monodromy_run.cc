@@ -1461,6 +1461,7 @@ void AddCertification(const std::string& directory, const CertificationResult& c
   AddScope(c, trace);
   summary["trace_test"] = trace;
   summary["certified_solutions"] = c.krawczyk.certified;
+  summary["certified_in_double_double"] = c.krawczyk.certified_in_double_double;
   // Point indices (set.point(i)) for the finish step's per-candidate `certified` column.
   summary["uncertified_points"] = UncertifiedPoints(c.krawczyk);
   summary["certificate_boxes_disjoint"] = c.krawczyk.boxes_disjoint;

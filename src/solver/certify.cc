@@ -1,6 +1,7 @@
 #include "src/solver/certify.h"
 
 #include "src/core/parallel_for.h"
+#include "src/solver/ball.h"
 #include "src/solver/linear_solver.h"
 
 #include <algorithm>
@@ -69,8 +70,21 @@ struct CertifyWorkspace {
         interval_jacobian(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
         newton(static_cast<std::size_t>(n)),
         krawczyk(static_cast<std::size_t>(n)),
-        radii(static_cast<std::size_t>(n)) {
+        radii(static_cast<std::size_t>(n)),
+        ball_registers(static_cast<std::size_t>(evaluator.jacobian_register_count())),
+        ball_point(static_cast<std::size_t>(n)),
+        ball_parameters(static_cast<std::size_t>(evaluator.num_parameters())),
+        ball_values(static_cast<std::size_t>(n)),
+        ball_jacobian(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        ball_newton(static_cast<std::size_t>(n)),
+        ball_krawczyk(static_cast<std::size_t>(n)),
+        dd_x(static_cast<std::size_t>(n)),
+        dd_lu(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        dd_inverse(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        dd_rhs(static_cast<std::size_t>(n)),
+        dd_pivots(static_cast<std::size_t>(n)) {
     evaluator.InitializeJacobianRegisters<ComplexInterval>(registers);
+    evaluator.InitializeJacobianRegisters<ComplexBall>(ball_registers);
     // Structural nonzeros of each column of J, so that Y·J(X) costs n·nnz(J), not n³.
     column_rows.resize(static_cast<std::size_t>(n));
     for (int position : evaluator.jacobian_positions()) {
@@ -96,6 +110,20 @@ struct CertifyWorkspace {
   std::vector<ComplexInterval> newton;             // Y·F(x̃)
   std::vector<ComplexInterval> krawczyk;           // K(X)
   std::vector<double> radii;                       // half-widths of X per coordinate
+  // The double-double retry (certify.h): the same quantities in ball arithmetic, and the
+  // point x̃, the LU factors of J(x̃) and Y = J(x̃)⁻¹ (column-major) in double-double.
+  std::vector<ComplexBall> ball_registers;
+  std::vector<ComplexBall> ball_point;
+  std::vector<ComplexBall> ball_parameters;
+  std::vector<ComplexBall> ball_values;
+  std::vector<ComplexBall> ball_jacobian;
+  std::vector<ComplexBall> ball_newton;
+  std::vector<ComplexBall> ball_krawczyk;
+  std::vector<DDComplex> dd_x;
+  std::vector<DDComplex> dd_lu;
+  std::vector<DDComplex> dd_inverse;
+  std::vector<DDComplex> dd_rhs;
+  std::vector<int> dd_pivots;
 };
 
 // Factors the double Jacobian in ws.jacobian; false when a pivot is zero or not finite.
@@ -198,6 +226,224 @@ std::string FailureNote(const SolutionCertificate& certificate) {
   return "invalid input";
 }
 
+// LU factorization with partial pivoting of the n×n column-major matrix a, in place (the
+// retry's J(x̃) in double-double); pivots[k] is the row swapped with row k. False when a
+// pivot is zero or not finite.
+bool FactorDoubleDouble(int n, std::vector<DDComplex>& a, std::vector<int>& pivots) {
+  auto at = [&](int row, int col) -> DDComplex& {
+    return a[static_cast<std::size_t>(row) +
+             static_cast<std::size_t>(col) * static_cast<std::size_t>(n)];
+  };
+  for (int k = 0; k < n; ++k) {
+    int pivot = k;
+    for (int row = k + 1; row < n; ++row) {
+      if (at(row, k).Size() > at(pivot, k).Size()) pivot = row;
+    }
+    pivots[static_cast<std::size_t>(k)] = pivot;
+    const double size = at(pivot, k).Size();
+    if (!(size > 0) || !std::isfinite(size)) return false;
+    if (pivot != k) {
+      for (int col = 0; col < n; ++col) std::swap(at(k, col), at(pivot, col));
+    }
+    for (int row = k + 1; row < n; ++row) {
+      const DDComplex factor = at(row, k) / at(k, k);
+      at(row, k) = factor;
+      for (int col = k + 1; col < n; ++col) at(row, col) = at(row, col) - factor * at(k, col);
+    }
+  }
+  return true;
+}
+
+// Solves (LU) y = b in place, with the factors and pivots of FactorDoubleDouble.
+void SolveDoubleDouble(int n, const std::vector<DDComplex>& lu, const std::vector<int>& pivots,
+                       std::vector<DDComplex>& b) {
+  auto at = [&](int row, int col) -> const DDComplex& {
+    return lu[static_cast<std::size_t>(row) +
+              static_cast<std::size_t>(col) * static_cast<std::size_t>(n)];
+  };
+  for (int k = 0; k < n; ++k) {
+    std::swap(b[static_cast<std::size_t>(k)],
+              b[static_cast<std::size_t>(pivots[static_cast<std::size_t>(k)])]);
+  }
+  for (int row = 0; row < n; ++row) {
+    for (int col = 0; col < row; ++col) {
+      b[static_cast<std::size_t>(row)] =
+          b[static_cast<std::size_t>(row)] - at(row, col) * b[static_cast<std::size_t>(col)];
+    }
+  }
+  for (int row = n - 1; row >= 0; --row) {
+    for (int col = row + 1; col < n; ++col) {
+      b[static_cast<std::size_t>(row)] =
+          b[static_cast<std::size_t>(row)] - at(row, col) * b[static_cast<std::size_t>(col)];
+    }
+    b[static_cast<std::size_t>(row)] = b[static_cast<std::size_t>(row)] / at(row, row);
+  }
+}
+
+// F and J at ws.dd_x (point balls) into ws.ball_values and ws.ball_jacobian, and the
+// double-double LU factors of J's midpoint into ws.dd_lu. False when J is singular.
+bool EvaluateAndFactorDoubleDouble(const Evaluator& evaluator, CertifyWorkspace& ws) {
+  for (int i = 0; i < ws.n; ++i) {
+    ws.ball_point[static_cast<std::size_t>(i)] = ws.dd_x[static_cast<std::size_t>(i)].Point();
+  }
+  evaluator.EvaluateWithJacobianGeneric(ws.ball_point.data(), ws.ball_parameters.data(),
+                                        ws.ball_values.data(), ws.ball_jacobian.data(),
+                                        ws.ball_registers.data());
+  for (std::size_t k = 0; k < ws.dd_lu.size(); ++k) ws.dd_lu[k] = Midpoint(ws.ball_jacobian[k]);
+  return FactorDoubleDouble(ws.n, ws.dd_lu, ws.dd_pivots);
+}
+
+// The double-double retry of certify.h, from the double refinement in certificate.center.
+// True when certified (certificate filled in); else certificate.reason says why.
+bool CertifyInDoubleDouble(const Evaluator& evaluator, const VectorXc& x_input, const VectorXc& p,
+                           const CertifyOptions& options, double error_bound, CertifyWorkspace& ws,
+                           SolutionCertificate& certificate) {
+  const int n = ws.n;
+  for (int j = 0; j < p.size(); ++j) {
+    ws.ball_parameters[static_cast<std::size_t>(j)] = ComplexBall(p[j]);
+  }
+  for (int i = 0; i < n; ++i)
+    ws.dd_x[static_cast<std::size_t>(i)] = DDComplex(certificate.center[i]);
+  auto x_size = [&] {
+    double size = 0;
+    for (const DDComplex& v : ws.dd_x) size = std::max(size, v.Size());
+    return size;
+  };
+  // No Newton steps where the options ask to certify around x as given.
+  const int newton_steps = options.newton_steps > 0 ? options.dd_newton_steps : 0;
+  for (int step = 0; step < newton_steps; ++step) {
+    if (!EvaluateAndFactorDoubleDouble(evaluator, ws)) {
+      certificate.reason = "the Jacobian is singular in double-double";
+      return false;
+    }
+    for (int i = 0; i < n; ++i) {
+      ws.dd_rhs[static_cast<std::size_t>(i)] =
+          Midpoint(ws.ball_values[static_cast<std::size_t>(i)]);
+    }
+    SolveDoubleDouble(n, ws.dd_lu, ws.dd_pivots, ws.dd_rhs);
+    double step_size = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      step_size = std::max(step_size, ws.dd_rhs[si].Size());
+      ws.dd_x[si] = ws.dd_x[si] - ws.dd_rhs[si];
+    }
+    if (!std::isfinite(step_size)) {
+      certificate.reason = "Newton's method diverged in double-double";
+      return false;
+    }
+    if (step_size <= 1e-31 * (1 + x_size())) break;
+  }
+  if (!EvaluateAndFactorDoubleDouble(evaluator, ws)) {
+    certificate.reason = "the Jacobian is singular in double-double";
+    return false;
+  }
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i)
+      ws.dd_rhs[static_cast<std::size_t>(i)] = DDComplex(Complex(i == j ? 1.0 : 0.0));
+    SolveDoubleDouble(n, ws.dd_lu, ws.dd_pivots, ws.dd_rhs);
+    for (int i = 0; i < n; ++i) {
+      ws.dd_inverse[static_cast<std::size_t>(i) +
+                    static_cast<std::size_t>(j) * static_cast<std::size_t>(n)] =
+          ws.dd_rhs[static_cast<std::size_t>(i)];
+    }
+  }
+  auto inverse = [&](int i, int j) {
+    return ws
+        .dd_inverse[static_cast<std::size_t>(i) +
+                    static_cast<std::size_t>(j) * static_cast<std::size_t>(n)]
+        .Point();
+  };
+  // Y·F(x̃), enclosed.
+  for (int i = 0; i < n; ++i) {
+    ComplexBall sum;
+    for (int j = 0; j < n; ++j) sum += inverse(i, j) * ws.ball_values[static_cast<std::size_t>(j)];
+    ws.ball_newton[static_cast<std::size_t>(i)] = sum;
+  }
+  double distance = 0;
+  for (int i = 0; i < n; ++i) {
+    distance =
+        std::max(distance, (ws.dd_x[static_cast<std::size_t>(i)] - DDComplex(x_input[i])).Size());
+  }
+  if (!(distance < error_bound)) {
+    certificate.reason = Format("Newton's method in double-double moved x by ", distance) +
+                         Format(" (limit ", error_bound) + ")";
+    return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    const std::size_t si = static_cast<std::size_t>(i);
+    ws.radii[si] = std::max(2 * ws.ball_newton[si].Mag(),
+                            options.dd_initial_relative_radius * (1 + ws.dd_x[si].Size()));
+  }
+  const double growth = options.retry_radius_growth * options.retry_radius_growth;
+  for (int attempt = 1; attempt <= options.dd_max_attempts; ++attempt) {
+    const double widest = *std::max_element(ws.radii.begin(), ws.radii.end());
+    if (!(distance + widest < error_bound)) {
+      certificate.reason = Format("no box up to the error bound passed (last radius ", widest) +
+                           Format(", ||I - Y J(X)|| <= ", certificate.contraction) + ")";
+      return false;
+    }
+    ++certificate.attempts;
+    for (int k = 0; k < n; ++k) {
+      const std::size_t sk = static_cast<std::size_t>(k);
+      ws.ball_point[sk] =
+          ComplexBall(DDBall(ws.dd_x[sk].re, ws.radii[sk]), DDBall(ws.dd_x[sk].im, ws.radii[sk]));
+    }
+    evaluator.EvaluateWithJacobianGeneric(ws.ball_point.data(), ws.ball_parameters.data(),
+                                          ws.ball_values.data(), ws.ball_jacobian.data(),
+                                          ws.ball_registers.data());
+    // K_i − x̃_i = −(Y F(x̃))_i + Σ_k (δ_ik − Σ_j Y_ij J_jk(X)) (X_k − x̃_k), where X_k − x̃_k
+    // is the exact box [−r_k, r_k] in both parts.
+    bool inside = true;
+    double contraction = 0;
+    for (int i = 0; i < n; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      ComplexBall k_i = -ws.ball_newton[si];
+      double row_norm = 0;
+      for (int k = 0; k < n; ++k) {
+        const std::size_t sk = static_cast<std::size_t>(k);
+        ComplexBall entry(i == k ? 1.0 : 0.0);
+        for (int j : ws.column_rows[sk]) {
+          entry -= inverse(i, j) *
+                   ws.ball_jacobian[static_cast<std::size_t>(j) + sk * static_cast<std::size_t>(n)];
+        }
+        row_norm += entry.real().Mag() + entry.imag().Mag();
+        const DDBall offset(dd_real(0.0), ws.radii[sk]);
+        k_i += entry * ComplexBall(offset, offset);
+      }
+      contraction = std::max(contraction, row_norm);
+      ws.ball_krawczyk[si] = k_i;
+      if (!(k_i.real().Mag() < ws.radii[si] && k_i.imag().Mag() < ws.radii[si])) inside = false;
+    }
+    certificate.contraction = contraction;
+    if (inside) {
+      certificate.certified = true;
+      certificate.center.resize(n);
+      certificate.center_low.resize(n);
+      certificate.enclosure.resize(static_cast<std::size_t>(n));
+      for (int i = 0; i < n; ++i) {
+        const std::size_t si = static_cast<std::size_t>(i);
+        certificate.center[i] = ws.dd_x[si].High();
+        certificate.center_low[i] = ws.dd_x[si].Low();
+        const ComplexInterval zero = (ws.dd_x[si].Point() + ws.ball_krawczyk[si]).Enclosure();
+        const std::optional<ComplexInterval> tighter =
+            Intersect(zero, ws.ball_point[si].Enclosure());
+        certificate.enclosure[si] = tighter ? *tighter : zero;
+      }
+      certificate.radii.assign(ws.radii.begin(), ws.radii.end());
+      certificate.radius = widest;
+      certificate.input_distance = distance;
+      certificate.reason = "certified";
+      certificate.note.clear();
+      return true;
+    }
+    for (double& r : ws.radii) r *= growth;
+  }
+  certificate.reason = Format("K(X) is not inside X for any of the radii tried (last ",
+                              *std::max_element(ws.radii.begin(), ws.radii.end())) +
+                       Format(", ||I - Y J(X)|| <= ", certificate.contraction) + ")";
+  return false;
+}
+
 // ‖J‖∞·‖Y‖∞ with J the double Jacobian at x̃ and Y its computed inverse. |z| as
 // sqrt(re² + im²), not std::abs (hypot, which guards against overflow these entries are far
 // from and was a tenth of the time of a warm start).
@@ -230,12 +476,29 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
     return;
   }
 
+  const double error_bound = options.max_relative_error * (1 + BoxNorm(x_input));
+  // Where J(x̃) is singular in double the point may still be certified in double-double
+  // (condition numbers from 1e16 to about 1e28); reason is why double failed.
+  auto try_double_double = [&](const std::string& reason) {
+    if (options.double_double_retry && AllFinite(ws.x)) {
+      certificate.center = ws.x;
+      certificate.input_distance = BoxNorm(ws.x - x_input);
+      certificate.double_double = true;
+      if (CertifyInDoubleDouble(evaluator, x_input, p, options, error_bound, ws, certificate)) {
+        return;
+      }
+      certificate.reason = reason + "; double-double retry: " + certificate.reason;
+      return;
+    }
+    certificate.reason = reason;
+  };
+
   // Newton refinement in double.
   ws.x = x_input;
   for (int step = 0; step < options.newton_steps; ++step) {
     evaluator.EvaluateWithJacobian(ws.x.data(), p.data(), ws.f.data(), ws.jacobian.data(), ws.ws);
     if (!AllFinite(ws.f) || !FactorJacobian(ws)) {
-      certificate.reason = "singular or non-finite Jacobian during Newton refinement";
+      try_double_double("singular or non-finite Jacobian during Newton refinement");
       return;
     }
     ws.lu.Solve(ws.f, ws.dx);
@@ -248,7 +511,6 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
   }
   certificate.center = ws.x;
   certificate.input_distance = BoxNorm(ws.x - x_input);
-  const double error_bound = options.max_relative_error * (1 + BoxNorm(x_input));
   if (!(certificate.input_distance < error_bound)) {
     certificate.reason = Format("Newton's method moved x by ", certificate.input_distance) +
                          Format(" (limit ", error_bound) + "): not an accurate solution";
@@ -258,7 +520,7 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
   // Y ≈ J(x̃)⁻¹ in double.
   evaluator.EvaluateWithJacobian(ws.x.data(), p.data(), ws.f.data(), ws.jacobian.data(), ws.ws);
   if (!FactorJacobian(ws)) {
-    certificate.reason = "the Jacobian at x is singular";
+    try_double_double("the Jacobian at x is singular");
     return;
   }
   for (int j = 0; j < n; ++j) {
@@ -267,7 +529,7 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
     ws.lu.Solve(ws.unit.data(), ws.inverse.col(j).data(), false);
   }
   if (!AllFinite(ws.inverse)) {
-    certificate.reason = "the Jacobian at x is numerically singular";
+    try_double_double("the Jacobian at x is numerically singular");
     return;
   }
 
@@ -310,23 +572,32 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
   // radius then makes the box needlessly wide in the small coordinates, J(X) varies too much
   // over it and ‖I − Y·J(X)‖ exceeds 1. Krawczyk's test holds for any box around x̃, so the
   // scaled box is as rigorous as the cube.
-  if (!options.per_coordinate_retry) {
-    certificate.note = FailureNote(certificate);
-    return;
+  std::string reason = uniform_reason;
+  if (options.per_coordinate_retry) {
+    for (int i = 0; i < n; ++i) {
+      const std::size_t si = static_cast<std::size_t>(i);
+      const double magnitude = std::max(std::abs(ws.x[i].real()), std::abs(ws.x[i].imag()));
+      ws.radii[si] = std::max(options.retry_radius_factor * ws.newton[si].Mag(),
+                              options.min_relative_radius * (1 + magnitude));
+    }
+    certificate.retried = true;
+    const int uniform_attempts = certificate.attempts;
+    const BoxSearch scaled = SearchBoxes(evaluator, options.retry_radius_growth,
+                                         options.retry_max_attempts, error_bound, ws, certificate);
+    certificate.attempts += uniform_attempts;
+    if (scaled == BoxSearch::kCertified) return;
+    reason += "; per-coordinate retry: " + certificate.reason;
   }
-  for (int i = 0; i < n; ++i) {
-    const std::size_t si = static_cast<std::size_t>(i);
-    const double magnitude = std::max(std::abs(ws.x[i].real()), std::abs(ws.x[i].imag()));
-    ws.radii[si] = std::max(options.retry_radius_factor * ws.newton[si].Mag(),
-                            options.min_relative_radius * (1 + magnitude));
+  // The double-double retry. The double tries' condition and norm stay in the certificate:
+  // they are what the failure note reports.
+  if (options.double_double_retry) {
+    certificate.double_double = true;
+    if (CertifyInDoubleDouble(evaluator, x_input, p, options, error_bound, ws, certificate)) {
+      return;
+    }
+    reason += "; double-double retry: " + certificate.reason;
   }
-  certificate.retried = true;
-  const int uniform_attempts = certificate.attempts;
-  const BoxSearch scaled = SearchBoxes(evaluator, options.retry_radius_growth,
-                                       options.retry_max_attempts, error_bound, ws, certificate);
-  certificate.attempts += uniform_attempts;
-  if (scaled == BoxSearch::kCertified) return;
-  certificate.reason = uniform_reason + "; per-coordinate retry: " + certificate.reason;
+  certificate.reason = reason;
   certificate.note = FailureNote(certificate);
 }
 
@@ -359,6 +630,11 @@ bool CertifyOptions::Validate(std::string* why) const {
   }
   if (retry_max_attempts < 1) return fail("retry_max_attempts must be >= 1");
   if (newton_steps < 0) return fail("newton_steps must be >= 0");
+  if (dd_newton_steps < 0) return fail("dd_newton_steps must be >= 0");
+  if (!(dd_initial_relative_radius > 0 && dd_initial_relative_radius < 1)) {
+    return fail("dd_initial_relative_radius must be in (0, 1)");
+  }
+  if (dd_max_attempts < 1) return fail("dd_max_attempts must be >= 1");
   if (threads < 0) return fail("threads must be >= 0");
   if (!(max_relative_error > 0 && std::isfinite(max_relative_error))) {
     return fail("max_relative_error must be > 0");
@@ -370,8 +646,11 @@ std::vector<ComplexInterval> CertificateBox(const SolutionCertificate& certifica
   std::vector<ComplexInterval> box(static_cast<std::size_t>(certificate.center.size()));
   for (int i = 0; i < certificate.center.size(); ++i) {
     const std::size_t si = static_cast<std::size_t>(i);
-    const double radius =
-        si < certificate.radii.size() ? certificate.radii[si] : certificate.radius;
+    double radius = si < certificate.radii.size() ? certificate.radii[si] : certificate.radius;
+    if (i < certificate.center_low.size()) {
+      const Complex low = certificate.center_low[i];
+      radius = RoundUp(radius + std::max(std::abs(low.real()), std::abs(low.imag())));
+    }
     box[si] = ComplexInterval::Around(certificate.center[i], radius);
   }
   return box;
@@ -390,7 +669,13 @@ SolutionCertificate CertifySolution(const Evaluator& evaluator, const VectorXc& 
 std::string CertifySummary::BriefReport() const {
   std::ostringstream out;
   out << "certify: " << certified << "/" << total << " certified";
-  if (certified_on_retry > 0) out << " (" << certified_on_retry << " on the per-coordinate retry)";
+  if (certified_on_retry > 0 || certified_in_double_double > 0) {
+    out << " (";
+    if (certified_on_retry > 0) out << certified_on_retry << " on the per-coordinate retry";
+    if (certified_on_retry > 0 && certified_in_double_double > 0) out << ", ";
+    if (certified_in_double_double > 0) out << certified_in_double_double << " in double-double";
+    out << ")";
+  }
   out << ", ";
   if (boxes_disjoint) {
     out << "boxes pairwise disjoint";
@@ -426,7 +711,8 @@ CertifySummary CertifySolutions(const Evaluator& evaluator, const std::vector<Ve
   }
   summary.certified = static_cast<int>(certified.size());
   for (const SolutionCertificate& c : summary.certificates) {
-    if (c.certified && c.retried) ++summary.certified_on_retry;
+    if (c.certified && c.retried && !c.double_double) ++summary.certified_on_retry;
+    if (c.certified && c.double_double) ++summary.certified_in_double_double;
   }
 
   // Sweep along the coordinate part (real or imaginary part of one variable) in which the

@@ -24,6 +24,9 @@
 // outward-rounded box and K(X) must lie inside the inward-rounded one, so the reported box
 // center ± radii (exact reals) contains exactly one zero.
 //
+// A point that fails both tries in double, or whose Jacobian is singular in double, is retried
+// in double-double (libqd) with midpoint-radius arithmetic (ball.h; see double_double_retry).
+//
 // What is certified: the system whose parameters are the doubles p and whose constants are
 // the doubles stored in the compiled tape. Parameters enter as point intervals, i.e. they are
 // taken to be exact; a decimal such as 0.1 in a system file is certified as the double nearest
@@ -71,6 +74,18 @@ struct CertifyOptions {
   double retry_radius_factor = 2.0;
   double retry_radius_growth = 2.0;
   int retry_max_attempts = 14;
+  // When both tries in double fail, or J(x̃) is singular in double: refine x̃ by Newton's method in
+  // double-double (F, J and the LU factorization of J in about 106 bits), take Y as the
+  // double-double inverse, and run the test in midpoint-radius arithmetic with double-double
+  // midpoints (ball.h), on boxes with a radius per coordinate from dd_initial_relative_radius·(1 +
+  // |x̃_i|) (or the Newton step, if larger) up, by factors of retry_radius_growth² (no Newton steps
+  // when newton_steps is 0). In double, a point whose Jacobian has a condition number near 1/u =
+  // 9e15 leaves K(X) wider than any box the error bound allows; in double-double the rounding is
+  // 2⁻¹⁰⁰ relative, so points up to about 1e28 pass.
+  bool double_double_retry = true;
+  int dd_newton_steps = 4;
+  double dd_initial_relative_radius = 1e-28;
+  int dd_max_attempts = 40;
   // Threads of CertifySolutions (0 = all cores); each point is certified on its own, so the
   // certificates do not depend on it.
   int threads = 1;
@@ -99,6 +114,11 @@ struct SolutionCertificate {
   int attempts = 0;
   // The per-coordinate retry ran (the cube failed); with certified, it is what succeeded.
   bool retried = false;
+  // The double-double retry ran (both tries in double failed); with certified, it is what
+  // succeeded. Its box is center + center_low ± radii: the center is a double-double (its
+  // high part in center, its low part here), because the radii can be below an ulp of it.
+  bool double_double = false;
+  VectorXc center_low;
   // At x̃ (0 when the test stopped before Y was formed): ‖J(x̃)‖∞·‖Y‖∞ and ‖x̃‖∞.
   double condition = 0;
   double norm = 0;
@@ -109,7 +129,8 @@ struct SolutionCertificate {
   std::string note;
 };
 
-// The certificate's box, rounded outward: an enclosure of center ± radii (per coordinate).
+// The certificate's box, rounded outward: an enclosure of center (+ center_low) ± radii (per
+// coordinate). Two certificates whose enclosures are disjoint prove distinct zeros.
 std::vector<ComplexInterval> CertificateBox(const SolutionCertificate& certificate);
 
 // Certifies one approximate solution x of F(x; p) = 0. Never throws: bad input (sizes,
@@ -121,6 +142,8 @@ struct CertifySummary {
   int certified = 0;
   // Of those, certified by the per-coordinate retry after the cube failed.
   int certified_on_retry = 0;
+  // Of those, certified by the double-double retry after both tries in double failed.
+  int certified_in_double_double = 0;
   int total = 0;
   // The boxes of the certified solutions are pairwise disjoint: they hold `certified`
   // distinct zeros. False when two boxes overlap (e.g. one zero listed twice).

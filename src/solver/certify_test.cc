@@ -1,12 +1,14 @@
 #include "src/solver/certify.h"
 
 #include "src/core/random.h"
+#include "src/solver/ball.h"
 #include "src/solver/interval.h"
 #include "src/solver/monodromy.h"
 #include "src/solver/start_pair.h"
 #include "src/solver/test_systems.h"
 
 #include <gtest/gtest.h>
+#include <qd/qd_real.h>
 
 #include <bit>
 #include <cmath>
@@ -499,18 +501,110 @@ TEST(Certify, DoesNotCertifyPointsFarFromAZeroOrSingularZeros) {
 
 TEST(Certify, NeverCertifiesABoxThatHoldsTwoZeros) {
   // From x = 0.1 the Newton step is ~10, so every box tried holds both ±sqrt(2): Krawczyk's
-  // test must fail even though the error bound allows such boxes.
+  // test must fail even though the error bound allows such boxes, in double and in
+  // double-double.
   const Evaluator evaluator(OneVariable("x^2 - 2"));
   CertifyOptions options;
   options.newton_steps = 0;
   options.max_relative_error = 1e6;
+  options.double_double_retry = false;
   const SolutionCertificate c =
       CertifySolution(evaluator, VectorXc::Constant(1, 0.1), VectorXc(0), options);
   EXPECT_FALSE(c.certified);
   EXPECT_TRUE(c.retried);  // the cube and then the per-coordinate box, every radius of each
+  EXPECT_FALSE(c.double_double);
   EXPECT_EQ(c.attempts, options.max_attempts + options.retry_max_attempts);
   EXPECT_GE(c.contraction, 1.0);
   EXPECT_NE(c.reason.find("K(X) is not inside X"), std::string::npos) << c.reason;
+
+  options.double_double_retry = true;
+  const SolutionCertificate dd =
+      CertifySolution(evaluator, VectorXc::Constant(1, 0.1), VectorXc(0), options);
+  EXPECT_FALSE(dd.certified);
+  EXPECT_TRUE(dd.double_double);
+  EXPECT_GT(dd.attempts, c.attempts);
+  EXPECT_GE(dd.contraction, 1.0);
+  EXPECT_NE(dd.reason.find("double-double retry"), std::string::npos) << dd.reason;
+}
+
+// A double-double with a random high part (exponents up to ±max_exponent) and a low part
+// below its last bit.
+dd_real RandomDoubleDouble(RandomStream& rng, int max_exponent) {
+  const double hi = RandomDouble(rng, max_exponent);
+  return dd_real::add(hi, std::ldexp(rng.Uniform() - 0.5, -53) * std::abs(hi));
+}
+
+// A ball around a random double-double: radius 0 (a point) a third of the time, else down to
+// 2⁻¹¹⁰ of the midpoint.
+DDBall RandomBall(RandomStream& rng, int max_exponent) {
+  const dd_real mid = RandomDoubleDouble(rng, max_exponent);
+  const double u = rng.Uniform();
+  if (u < 1.0 / 3) return DDBall(mid, 0.0);
+  return DDBall(mid, std::abs(mid.x[0]) * std::ldexp(1.0, -static_cast<int>(10 + 100 * u)));
+}
+
+// A point of the ball, in quad-double: mid + t·rad with t ∈ {−1, 1, random}.
+qd_real PointOf(const DDBall& b, RandomStream& rng) {
+  const double u = rng.Uniform();
+  const double t = u < 0.25 ? -1.0 : u < 0.5 ? 1.0 : 2 * rng.Uniform() - 1;
+  return qd_real(b.mid()) + qd_real(t) * qd_real(b.rad());
+}
+
+bool BallContains(const DDBall& b, const qd_real& v) {
+  return abs(v - qd_real(b.mid())) <= qd_real(b.rad());
+}
+
+TEST(DDBall, SumsProductsAndQuotientsEncloseTheQuadDoubleResults) {
+  RandomStream rng(17, 1);
+  for (int trial = 0; trial < 50000; ++trial) {
+    const DDBall a = RandomBall(rng, 40);
+    DDBall b = RandomBall(rng, 40);
+    // A quarter of the sums cancel to the last bits of the midpoints.
+    if (trial % 4 == 0) {
+      b = DDBall(-a.mid() + dd_real(std::ldexp(a.mid().x[0], -100)), b.rad() * 1e-20);
+    }
+    const qd_real x = PointOf(a, rng);
+    const qd_real y = PointOf(b, rng);
+    ASSERT_TRUE(BallContains(a + b, x + y)) << trial;
+    ASSERT_TRUE(BallContains(a - b, x - y)) << trial;
+    ASSERT_TRUE(BallContains(a * b, x * y)) << trial;
+    const DDBall q = a / b;
+    if (q.IsBounded()) ASSERT_TRUE(BallContains(q, x / y)) << trial;
+  }
+  // Radii propagate: [1 ± 0.5] · [2 ± 0.25] holds 1.5 · 2.25 and 0.5 · 1.75, and its
+  // radius is at most the exact 1·0.25 + 0.5·2 + 0.5·0.25 plus rounding.
+  const DDBall product = DDBall(dd_real(1.0), 0.5) * DDBall(dd_real(2.0), 0.25);
+  EXPECT_TRUE(BallContains(product, qd_real(1.5) * qd_real(2.25)));
+  EXPECT_TRUE(BallContains(product, qd_real(0.5) * qd_real(1.75)));
+  EXPECT_LT(product.rad(), 1.375 * (1 + 1e-14));
+  // A divisor ball around 0 gives the whole line, never a finite wrong answer.
+  EXPECT_FALSE((DDBall(1.0) / DDBall(dd_real(0.1), 0.2)).IsBounded());
+  EXPECT_FALSE((DDBall(1.0) / DDBall(0.0)).IsBounded());
+  // The enclosure in double contains every point of the ball.
+  for (int trial = 0; trial < 1000; ++trial) {
+    const DDBall c = RandomBall(rng, 40);
+    const Interval enclosure = c.Enclosure();
+    const qd_real v = PointOf(c, rng);
+    ASSERT_LE(qd_real(enclosure.lo()), v);
+    ASSERT_GE(qd_real(enclosure.hi()), v);
+  }
+}
+
+TEST(ComplexBall, ProductsAndQuotientsEncloseTheQuadDoubleResults) {
+  RandomStream rng(19, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const ComplexBall a(RandomBall(rng, 20), RandomBall(rng, 20));
+    const ComplexBall b(RandomBall(rng, 20), RandomBall(rng, 20));
+    const qd_real ar = PointOf(a.real(), rng), ai = PointOf(a.imag(), rng);
+    const qd_real br = PointOf(b.real(), rng), bi = PointOf(b.imag(), rng);
+    const ComplexBall p = a * b;
+    ASSERT_TRUE(BallContains(p.real(), ar * br - ai * bi));
+    ASSERT_TRUE(BallContains(p.imag(), ar * bi + ai * br));
+    const ComplexBall q = a / b;
+    const qd_real norm2 = br * br + bi * bi;
+    if (q.real().IsBounded()) ASSERT_TRUE(BallContains(q.real(), (ar * br + ai * bi) / norm2));
+    if (q.imag().IsBounded()) ASSERT_TRUE(BallContains(q.imag(), (ai * br - ar * bi) / norm2));
+  }
 }
 
 PolynomialSystem TwoVariables(const char* first, const char* second) {
@@ -533,6 +627,7 @@ TEST(Certify, APerCoordinateBoxCertifiesWhereTheCubeHoldsTwoZeros) {
   x << Complex(std::sqrt(2e16)), Complex(1e-8);
   CertifyOptions cube_only;
   cube_only.per_coordinate_retry = false;
+  cube_only.double_double_retry = false;
   const SolutionCertificate cube = CertifySolution(evaluator, x, VectorXc(0), cube_only);
   EXPECT_FALSE(cube.certified);
   EXPECT_FALSE(cube.retried);
@@ -584,6 +679,55 @@ TEST(Certify, AFailedPointGetsAShortNote) {
       CertifySolution(evaluator, VectorXc::Constant(1, 1.41421356), VectorXc(0), CertifyOptions());
   EXPECT_TRUE(good.certified);
   EXPECT_TRUE(good.note.empty());
+}
+
+TEST(Certify, DoubleDoubleCertifiesAZeroWhoseJacobianIsSingularInDouble) {
+  // At (1, 1) the Jacobian is [[1, 1], [1, 1 + d]] with the parameter d = 1e-18 (a parameter,
+  // so that 1 + d is not folded into 1 when the tape is compiled): singular once rounded to
+  // double (condition 4e18), well conditioned enough for double-double. The point given is
+  // off by 1e-10 along the nearly null direction.
+  PolynomialSystem linear;
+  linear.variables = {"x", "y"};
+  linear.parameters = {"d"};
+  for (const char* equation : {"x + y - 2", "x + y - 2 + d*(y - 1)"}) {
+    linear.equations.push_back(
+        *ParseExpression(equation, linear.variables, linear.parameters, *linear.pool));
+  }
+  const Evaluator evaluator(linear);
+  const VectorXc d = VectorXc::Constant(1, 1e-18);
+  VectorXc x(2);
+  x << Complex(1 + 1e-10), Complex(1 - 1e-10);
+  CertifyOptions double_only;
+  double_only.double_double_retry = false;
+  const SolutionCertificate in_double = CertifySolution(evaluator, x, d, double_only);
+  EXPECT_FALSE(in_double.certified);
+  EXPECT_FALSE(in_double.double_double);
+
+  const SolutionCertificate c = CertifySolution(evaluator, x, d, CertifyOptions());
+  ASSERT_TRUE(c.certified) << c.reason;
+  EXPECT_TRUE(c.double_double);
+  ASSERT_EQ(c.center_low.size(), 2);
+  const std::vector<ComplexInterval> box = CertificateBox(c);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_TRUE(box[static_cast<std::size_t>(i)].Contains(Complex(1.0))) << i;
+    EXPECT_TRUE(c.enclosure[static_cast<std::size_t>(i)].Contains(Complex(1.0))) << i;
+  }
+  // The box is as wide as the condition number times the double-double rounding of F
+  // (4e18 · 1e-30), far tighter than the point given.
+  EXPECT_LT(c.radius, 1e-10);
+  EXPECT_FALSE(box[0].Contains(x[0]));
+  const CertifySummary summary = CertifySolutions(evaluator, {x}, d, CertifyOptions());
+  EXPECT_EQ(summary.certified_in_double_double, 1);
+  EXPECT_EQ(summary.certified_on_retry, 0);
+  EXPECT_NE(summary.BriefReport().find("1 in double-double"), std::string::npos)
+      << summary.BriefReport();
+
+  // A zero that is singular in exact arithmetic stays uncertified in double-double too.
+  const Evaluator singular(TwoVariables("x + y - 2", "x + y - 2 + (y - 1)^2"));
+  const SolutionCertificate no = CertifySolution(singular, x, VectorXc(0), CertifyOptions());
+  EXPECT_FALSE(no.certified);
+  EXPECT_TRUE(no.double_double);
+  EXPECT_FALSE(no.note.empty());
 }
 
 TEST(CertifyOptions, ValidateNamesTheBadField) {
