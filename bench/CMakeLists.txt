@@ -12,6 +12,14 @@ if(TARGET synth_mechanisms AND TARGET synth_io)
 endif()
 
 if(TARGET synth_mechanisms AND TARGET synth_io)
+  add_executable(graph_monodromy graph_monodromy.cc)
+  target_link_libraries(graph_monodromy PRIVATE synth_mechanism_catalog synth_io synth_solver
+                        yaml-cpp)
+  target_include_directories(graph_monodromy PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(graph_monodromy PRIVATE SYNTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+if(TARGET synth_mechanisms AND TARGET synth_io)
   add_executable(solution_set_memory solution_set_memory.cc)
   target_link_libraries(solution_set_memory PRIVATE synth_io synth_mechanisms synth_solver)
 endif()

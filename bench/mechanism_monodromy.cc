@@ -12,6 +12,7 @@
 // With a checkpoint path, the state is saved there at every loop end and every 5 minutes
 // during a pass, and a later call with the same path resumes from it (max_loops 0 = no limit);
 // SIGINT or SIGTERM stops the run after saving.
+#include "bench/mechanism_problems.h"
 #include "src/estimate/capture_recapture.h"
 #include "src/io/checkpoint.h"
 #include "src/io/file_util.h"
@@ -36,53 +37,6 @@ namespace {
 std::atomic<bool> g_interrupt{false};
 extern "C" void OnSignal(int) { g_interrupt.store(true); }
 
-struct Problem {
-  synth::PolynomialSystem system;
-  std::vector<synth::SymmetryMap> symmetries;
-  synth::StartPair start;
-  std::int64_t known_classes = 0;
-  bool count_is_known = true;  // false: known_classes is an estimate
-};
-
-// A shipped task file per problem, with its known (or estimated) number of classes. The
-// family comes from the mechanism the task file names, through the registry; the run is at
-// the random complex start pair's parameters, not at the task.
-struct NamedProblem {
-  const char* name;
-  const char* task;
-  std::int64_t known_classes;
-  bool count_is_known;
-};
-// watt1-7b: the paper's count for seven poses, whose figure caption names pivot B as fixed
-// (its table says A); without Ω every solution is its own class. watt1-7 has no known count:
-// 17,400 is this project's estimate; watt1-8's 840,300 is the paper's estimate.
-constexpr NamedProblem kProblems[] = {{"alt", "tasks/alt-nine-points.yaml", 1442, true},
-                                      {"watt1-6", "tasks/watt1-six-poses.yaml", 5754, true},
-                                      {"watt1-7", "tasks/watt1-seven-poses.yaml", 17400, false},
-                                      {"watt1-7b", "tasks/watt1-seven-poses-b.yaml", 198614, true},
-                                      {"watt1-8", "tasks/watt1-eight-poses.yaml", 840300, false}};
-
-bool MakeProblem(const std::string& name, std::uint64_t seed, Problem* problem) {
-  using namespace synth;
-  for (const NamedProblem& named : kProblems) {
-    if (name != named.name) continue;
-    const std::string path = std::string(SYNTH_SOURCE_DIR) + "/" + named.task;
-    const Expected<std::string> text = ReadTextFile(path);
-    if (!text) return std::fprintf(stderr, "%s\n", ToString(text.error()).c_str()), false;
-    const YAML::Node root = YAML::Load(*text);
-    const Mechanism* mechanism = FindMechanism(root["mechanism"].as<std::string>(""));
-    if (!mechanism) return false;
-    const auto task = mechanism->ParseTask(*text, path);
-    if (!task) return std::fprintf(stderr, "%s\n", ToString(task.error()).c_str()), false;
-    MechanismFamily family = mechanism->Family(**task);
-    RandomStream rng(seed, 11);
-    *problem = {std::move(family.system), std::move(family.symmetries), family.make_start_pair(rng),
-                named.known_classes, named.count_is_known};
-    return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -90,8 +44,8 @@ int main(int argc, char** argv) {
   const std::string name = argc > 1 ? argv[1] : "alt";
   const std::uint64_t seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 1;
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
-  Problem problem;
-  if (!MakeProblem(name, seed, &problem)) {
+  bench::MechanismProblem problem;
+  if (!bench::MakeMechanismProblem(name, seed, &problem)) {
     std::fprintf(stderr, "unknown problem '%s' (alt, watt1-6, watt1-7, watt1-7b, watt1-8)\n",
                  name.c_str());
     return 2;

@@ -327,12 +327,12 @@ TEST_F(HostileInputTest, ForceReplacesTheEarlierRunsFilesAndResumeRemovesDeadTem
   const std::string system = Write("circle.yaml", kCircleSystem);
   const std::string run = Path("run");
   ASSERT_EQ(Run("solve " + system + " --quiet --certify --out " + run).exit_code, 0);
-  ASSERT_TRUE(fs::exists(run + "/trace_loops.csv"));
+  ASSERT_TRUE(fs::exists(run + "/trace_search.csv"));
   Write("run/notes.txt", "the user's own file\n");
 
-  // The same directory for a run without --certify: no trace_loops.csv of the old run stays.
+  // The same directory for a run without --certify: no trace_search.csv of the old run stays.
   ASSERT_EQ(Run("solve " + system + " --quiet --force --out " + run).exit_code, 0);
-  EXPECT_FALSE(fs::exists(run + "/trace_loops.csv"));
+  EXPECT_FALSE(fs::exists(run + "/trace_search.csv"));
   EXPECT_FALSE(fs::exists(run + "/certificate.json"));
   EXPECT_TRUE(fs::exists(run + "/solutions.csv"));
   EXPECT_TRUE(fs::exists(run + "/notes.txt"));

@@ -241,8 +241,9 @@ class Interrupts(unittest.TestCase):
     def test_exit_3_returns_the_run_marked_not_certified(self):
         with tempfile.TemporaryDirectory() as tmp:
             # Stopped early, and too little time for the trace test: finished, not certified.
+            # (With 0.2 s the test's further rounds complete and certify the five-point set.)
             run = synth.fourbar(FIVE_POINTS, out=os.path.join(tmp, "early"), no_cache=True,
-                                quiet=True, time_limit=0.01, certify_budget=0.2)
+                                quiet=True, time_limit=0.01, certify_budget=0.001)
             self.assertEqual(run.exit_code, 3)
             self.assertIs(run.certified, False)
             self.assertLess(run.summary["solutions"], 36)

@@ -176,8 +176,13 @@ Command RegisterCertify(CLI::App& app) {
       "pencils with short W' searches and use the cheapest)");
   sub->add_option("--trace-form", args->certify.form,
                   "Variable defining the linear form (none: a random form)");
+  sub->add_option("--trace-search", args->certify.other_search,
+                  "How W' is searched: 'graph' (every point tracked once along each edge of a "
+                  "fixed graph of parameter points) or 'loops' (random monodromy loops)")
+      ->check(CLI::IsMember({"graph", "loops"}));
   sub->add_option("--trace-stale-loops", args->certify.other_stale_loops,
-                  "The search for W' stops after N loops without a new point")
+                  "With --trace-search loops: the search for W' stops after N loops without a "
+                  "new point")
       ->check(CLI::PositiveNumber);
   sub->add_option("--trace-at", args->certify.point,
                   "Where the test runs: 'random' (the set moved to a random complex point) or "

@@ -5,6 +5,7 @@
 #include "src/core/parallel_for.h"
 #include "src/core/random.h"
 #include "src/io/checkpoint.h"
+#include "src/io/csv.h"
 #include "src/io/run_files.h"
 #include "src/io/solution_cache.h"
 #include "src/io/svg_plot.h"
@@ -591,8 +592,13 @@ void CertifyFlags::AddTo(CLI::App& app, bool default_on) {
                  "'auto' (probe a few pencils with short W' searches and use the cheapest)");
   app.add_option("--trace-form", form,
                  "Variable defining the trace test's linear form (none: a random form)");
+  app.add_option("--trace-search", other_search,
+                 "How the trace test searches W': 'graph' (every point tracked once along each "
+                 "edge of a fixed graph of parameter points) or 'loops' (random monodromy loops)")
+      ->check(CLI::IsMember({"graph", "loops"}));
   app.add_option("--trace-stale-loops", other_stale_loops,
-                 "The trace test's search for W' stops after N loops without a new point")
+                 "With --trace-search loops: the search for W' stops after N loops without a new "
+                 "point")
       ->check(CLI::PositiveNumber);
   app.add_option("--trace-at", point,
                  "Where the trace test runs: 'random' (the set moved to a random complex point) "
@@ -610,6 +616,7 @@ nlohmann::json CertifyFlags::ToJson() const {
           {"direction", direction},
           {"form", form},
           {"other_stale_loops", other_stale_loops},
+          {"other_search", other_search},
           {"test_warm_start", test_warm_start},
           {"point", point},
           {"budget", budget}};
@@ -622,6 +629,7 @@ CertifyFlags CertifyFlags::FromJson(const nlohmann::json& json, bool default_on)
   flags.direction = json.value("direction", std::string());
   flags.form = json.value("form", std::string());
   flags.other_stale_loops = json.value("other_stale_loops", flags.other_stale_loops);
+  flags.other_search = json.value("other_search", flags.other_search);
   flags.test_warm_start = json.value("test_warm_start", flags.test_warm_start);
   flags.point = json.value("point", flags.point);
   flags.budget = json.value("budget", flags.budget);
@@ -689,6 +697,7 @@ bool CertifyFlags::ToOptions(const PolynomialSystem& system, const MonodromyFlag
   options->monodromy.seed = options->seed;
   options->monodromy.time_limit_seconds = 0;
   options->monodromy.stale_loops = other_stale_loops;
+  options->other_search = other_search == "loops" ? OtherSearch::kLoops : OtherSearch::kGraph;
   options->monodromy.target_count = 0;  // the user's target counts W, not W'
   options->budget_seconds = budget;
   if (direction == kAutoPencil) {
@@ -724,6 +733,24 @@ MonodromyCallbacks OtherSolutionsProgress() {
     return true;
   };
   return callbacks;
+}
+
+GraphProgressCallback OtherSolutionsGraphProgress() {
+  // One line per chunk of paths at most every 2 s: a search of a million paths is hundreds
+  // of chunks.
+  auto last = std::make_shared<double>(-1e9);
+  auto found = std::make_shared<std::int64_t>(0);
+  return [last, found](const GraphSearchProgress& g) {
+    *found += g.new_at_base;
+    if (g.seconds - *last < 2.0 && g.pending > 0) return;
+    *last = g.seconds;
+    std::fprintf(stderr,
+                 "trace test W' search: known %lld (+%lld), chunk %d, %lld paths queued, "
+                 "%d cycles, %.0f s\n",
+                 static_cast<long long>(g.known_at_base), static_cast<long long>(*found), g.chunk,
+                 static_cast<long long>(g.pending), g.cycles, g.seconds);
+    *found = 0;
+  };
 }
 
 namespace {
@@ -779,10 +806,15 @@ constexpr std::uint64_t kTracePointStream = 0x7ace9;
 
 namespace {
 
-// The cost model of a trace test, in paths around whole loops: the W' search tracks each point
-// of W' about kSearchPathsPerOtherPoint times (its geometric growth, then the loops that
-// complete it), and the pencil tracks every point of W and W' over one single segment.
-constexpr double kSearchPathsPerOtherPoint = 4.5;
+// The cost model of a trace test, in paths around whole loops (the probe's unit): the W' search
+// costs about kSearchPathsPerOtherPoint of those per point of W' (the graph search tracks each
+// point once along each of its 5 edges, single segments; the loop search took 4.5), and the
+// pencil tracks every point of W and W' over one single segment. 1.8 is fitted to the
+// default certified runs: Alt's nine points (W' 11,853) took 29–30 s of test for seeds 1–3,
+// Watt I's six poses (W' 7511) 59 s, where 2.8 had predicted 36–52 s and 95 s.
+constexpr double kSearchPathsPerOtherPoint = 1.8;
+// Segments per loop path (the loops' handover saves one of three): for a test's own rate.
+constexpr double kSegmentsPerLoopPath = 2.0;
 constexpr double kPencilPathsPerPoint = 0.5;
 // Recaptures a probe needs before it stops when it has no rival (20 put Alt's W' within about
 // 15%; 40, the default, is for choosing between pencils).
@@ -1280,8 +1312,12 @@ TraceTestResult NoPencilChosen(const PencilChoice& choice, std::size_t solutions
 // test's own rate predict.
 std::string BudgetPrediction(const TraceTestResult& trace, const PencilProbeReport& probe) {
   char line[300];
-  const double rate =
-      static_cast<double>(trace.other_monodromy.paths_tracked) / std::max(trace.seconds, 1e-3);
+  // The graph search counts single segments, the loop search whole loops.
+  const double loop_paths =
+      trace.other_graph.nodes > 0
+          ? static_cast<double>(trace.other_graph.paths) / kSegmentsPerLoopPath
+          : static_cast<double>(trace.other_monodromy.paths_tracked);
+  const double rate = loop_paths / std::max(trace.seconds, 1e-3);
   const double estimate = std::max(probe.estimate, static_cast<double>(trace.other_solutions));
   const double predicted = PredictedTestSeconds(estimate, trace.solutions, std::max(rate, 1.0));
   std::snprintf(line, sizeof line,
@@ -1337,9 +1373,10 @@ void RunTraceTestFor(const PolynomialSystem& system, const std::vector<SymmetryM
     std::fprintf(stderr, "trace test (round %d): %zu solutions, searching the other solutions W'\n",
                  round + 1, points.size());
   }
-  out->trace = RunTraceTest(system, out->moved_parameters, points, options,
-                            progress ? OtherSolutionsProgress() : MonodromyCallbacks{},
-                            &InterruptFlag(), known_other);
+  out->trace =
+      RunTraceTest(system, out->moved_parameters, points, options,
+                   progress ? OtherSolutionsProgress() : MonodromyCallbacks{}, &InterruptFlag(),
+                   known_other, progress ? OtherSolutionsGraphProgress() : GraphProgressCallback{});
   if (out->trace.status == TraceTestStatus::kBudget && out->chosen_probe >= 0) {
     out->trace.message +=
         BudgetPrediction(out->trace, out->probes[static_cast<std::size_t>(out->chosen_probe)]);
@@ -1431,6 +1468,22 @@ void AddCertification(const std::string& directory, const CertificationResult& c
                           {"seconds", JsonNumber(c.trace.seconds)},
                           {"stopped_on_pass", c.trace.stopped_on_pass}};
   if (!c.trace.form_assumption.empty()) trace["form_assumption"] = c.trace.form_assumption;
+  const GraphSearchSummary& graph = c.trace.other_graph;
+  if (graph.nodes > 0) {
+    trace["other_search"] = {{"kind", "graph"},
+                             {"cycles", graph.cycles},
+                             {"nodes", graph.nodes},
+                             {"closures", graph.closures},
+                             {"paths", graph.paths},
+                             {"failures", graph.failures},
+                             {"jumps", graph.jumps},
+                             {"end", ToString(graph.end)},
+                             {"seconds", JsonNumber(graph.wall_seconds)}};
+  } else if (c.trace.performed) {
+    trace["other_search"] = {{"kind", "loops"},
+                             {"loops", c.trace.other_monodromy.loops.size()},
+                             {"paths", c.trace.other_monodromy.paths_tracked}};
+  }
   if (!c.probes.empty()) {
     nlohmann::json probes = nlohmann::json::array();
     for (std::size_t i = 0; i < c.probes.size(); ++i) {
@@ -1465,7 +1518,16 @@ void AddCertification(const std::string& directory, const CertificationResult& c
   // Point indices (set.point(i)) for the finish step's per-candidate `certified` column.
   summary["uncertified_points"] = UncertifiedPoints(c.krawczyk);
   summary["certificate_boxes_disjoint"] = c.krawczyk.boxes_disjoint;
-  if (c.trace.performed) {
+  if (c.trace.performed && graph.nodes > 0) {
+    std::string csv = "chunk,cycles,paths,failed,known_at_base,new_at_base,queued,seconds\n";
+    for (const GraphSearchProgress& g : graph.chunks) {
+      csv += std::to_string(g.chunk) + "," + std::to_string(g.cycles) + "," +
+             std::to_string(g.paths) + "," + std::to_string(g.failed) + "," +
+             std::to_string(g.known_at_base) + "," + std::to_string(g.new_at_base) + "," +
+             std::to_string(g.pending) + "," + FormatNumber(g.seconds) + "\n";
+    }
+    WriteOutput(directory, "trace_search.csv", csv);
+  } else if (c.trace.performed) {
     EstimatorOptions estimator;
     const std::vector<LoopCounts> counts = Counts(c.trace.other_monodromy.loops);
     WriteOutput(directory, "trace_loops.csv",

@@ -74,6 +74,9 @@ struct CertifyFlags {
   // W': a W' that is still incomplete makes the test fail (never pass), and the next round
   // searches again.
   int other_stale_loops = 1;
+  // How W' is searched: "graph" (closure under a fixed graph of parameter points, the test
+  // evaluated at each closure) or "loops" (random loops, stopped by other_stale_loops).
+  std::string other_search = "graph";
   // Run the trace test on a warm-started set as well (its completeness already follows from
   // the certified cache entry; see docs/warm-start.md).
   bool test_warm_start = false;
@@ -100,6 +103,8 @@ const char* VerdictWord(const TraceTestResult& trace);
 
 // The search for W' can be long: callbacks that report each of its loops on stderr.
 MonodromyCallbacks OtherSolutionsProgress();
+// Progress lines of the graph search for W′ (TraceTestOptions::other_search kGraph).
+GraphProgressCallback OtherSolutionsGraphProgress();
 
 // What a short W' search (OtherSolutionsProbe) says about one pencil.
 struct PencilProbeReport {

@@ -90,25 +90,8 @@ TEST(Monodromy, ResultsDependOnTheSeedAloneNotOnThreads) {
 TEST(Monodromy, WorksModuloASymmetry) {
   // x_i -> -x_i is a symmetry of the dense quadratic family with all linear terms zero; use
   // a system with only even monomials: x_i^2 and x_j x_k and constants, parameterized.
-  PolynomialSystem system;
-  const int n = 4;
-  for (int i = 0; i < n; ++i) system.variables.push_back("x" + std::to_string(i));
-  ExpressionPool& pool = *system.pool;
-  for (int i = 0; i < n; ++i) {
-    ExprId eq = pool.Zero();
-    auto add_term = [&](ExprId monomial) {
-      const int index = static_cast<int>(system.parameters.size());
-      system.parameters.push_back("c" + std::to_string(index));
-      eq = pool.Add(eq, pool.Mul(pool.Parameter(index), monomial));
-    };
-    add_term(pool.One());
-    for (int j = 0; j < n; ++j) {
-      for (int k = j; k < n; ++k) add_term(pool.Mul(pool.Variable(j), pool.Variable(k)));
-    }
-    system.equations.push_back(eq);
-  }
-  SymmetryMap negate;
-  for (int i = 0; i < n; ++i) negate.images.push_back(pool.Neg(pool.Variable(i)));
+  const PolynomialSystem system = EvenQuadraticFamily(4);
+  const SymmetryMap negate = NegationSymmetry(system);
   const SolveRun run = SolveFromAutomaticStart(system, 5, 2, {negate});
   EXPECT_EQ(run.summary.points, 16);
   EXPECT_EQ(run.summary.classes, 8);

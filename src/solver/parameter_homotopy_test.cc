@@ -17,18 +17,6 @@ VectorXc RandomParameters(int m, std::uint64_t stream) {
   return rng.ComplexNormalVector(m);
 }
 
-double WorstResidual(const PolynomialSystem& system, const SolutionSet& set, const VectorXc& p) {
-  const Evaluator evaluator(system);
-  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
-  VectorXc f(system.num_equations());
-  double worst = 0;
-  for (int i = 0; i < set.num_points(); ++i) {
-    evaluator.Evaluate(set.point(i).data(), p.data(), f.data(), ws);
-    worst = std::max(worst, f.cwiseAbs().maxCoeff());
-  }
-  return worst;
-}
-
 TEST(ParameterHomotopy, MovesAllSolutionsOfDenseQuadraticsToNewParameters) {
   const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(4), 3);
   ASSERT_EQ(solved.solutions.size(), 16u);

@@ -115,6 +115,34 @@ PolynomialSystem KatsuraCoefficientFamily(int n) {
   return system;
 }
 
+PolynomialSystem EvenQuadraticFamily(int n) {
+  PolynomialSystem system;
+  for (int i = 0; i < n; ++i) system.variables.push_back(Name("x", i));
+  ExpressionPool& pool = *system.pool;
+  for (int i = 0; i < n; ++i) {
+    ExprId eq = pool.Zero();
+    auto add_term = [&](ExprId monomial) {
+      const int index = static_cast<int>(system.parameters.size());
+      system.parameters.push_back(Name("c", index));
+      eq = pool.Add(eq, pool.Mul(pool.Parameter(index), monomial));
+    };
+    add_term(pool.One());
+    for (int j = 0; j < n; ++j) {
+      for (int k = j; k < n; ++k) add_term(pool.Mul(pool.Variable(j), pool.Variable(k)));
+    }
+    system.equations.push_back(eq);
+  }
+  return system;
+}
+
+SymmetryMap NegationSymmetry(const PolynomialSystem& system) {
+  SymmetryMap negate;
+  for (int i = 0; i < system.num_variables(); ++i) {
+    negate.images.push_back(system.pool->Neg(system.pool->Variable(i)));
+  }
+  return negate;
+}
+
 PolynomialSystem DecoupledSquaresFamily(int n) {
   PolynomialSystem system;
   ExpressionPool& pool = *system.pool;
@@ -217,6 +245,18 @@ SolvedFamily SolveFamilyByMonodromy(PolynomialSystem system, std::uint64_t seed,
     solved.solutions.push_back(solver.solutions().point(i));
   }
   return solved;
+}
+
+double WorstResidual(const PolynomialSystem& system, const SolutionSet& set, const VectorXc& p) {
+  const Evaluator evaluator(system);
+  EvaluatorWorkspace ws = evaluator.MakeWorkspace();
+  VectorXc f(system.num_equations());
+  double worst = 0;
+  for (int i = 0; i < set.num_points(); ++i) {
+    evaluator.Evaluate(set.point(i).data(), p.data(), f.data(), ws);
+    worst = std::max(worst, f.cwiseAbs().maxCoeff());
+  }
+  return worst;
 }
 
 }  // namespace synth

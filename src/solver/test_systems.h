@@ -38,6 +38,11 @@ PolynomialSystem SquareRootTowerFamily(int n);
 // The system of tasks/quadratic.yaml: x² + a·y − 1 = 0, y² − b·x + 2i = 0, 4 solutions.
 PolynomialSystem QuadraticExampleFamily();
 
+// n equations in the monomials of degree 0 and 2 only (x_j·x_k, j ≤ k, and 1), every
+// coefficient a parameter: 2^n solutions in classes of 2 under x ↦ −x (NegationSymmetry).
+PolynomialSystem EvenQuadraticFamily(int n);
+SymmetryMap NegationSymmetry(const PolynomialSystem& system);
+
 // Cyclic-n with every coefficient a parameter (generic coefficients on cyclic-n's supports).
 // Cyclic-5 has 70 solutions, its mixed volume.
 PolynomialSystem CyclicFamily(int n);
@@ -55,5 +60,8 @@ struct SolvedFamily {
   MonodromySummary summary;
 };
 SolvedFamily SolveFamilyByMonodromy(PolynomialSystem system, std::uint64_t seed, int threads = 2);
+
+// max over the set's points of ‖F(x; p)‖∞.
+double WorstResidual(const PolynomialSystem& system, const SolutionSet& set, const VectorXc& p);
 
 }  // namespace synth

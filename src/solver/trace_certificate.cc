@@ -40,6 +40,9 @@ bool TraceTestOptions::Validate(std::string* why) const {
   };
   if (!(pass_threshold > 0 && pass_threshold < 1)) return fail("pass_threshold must be in (0, 1)");
   if (other_extra_looks < 0) return fail("other_extra_looks must be >= 0");
+  if (graph_cycles < 1) return fail("graph_cycles must be >= 1");
+  if (graph_stale_min_paths < 0) return fail("graph_stale_min_paths must be >= 0");
+  if (graph_max_cycles < graph_cycles) return fail("graph_max_cycles must be >= graph_cycles");
   if (pencil_redraws < 0) return fail("pencil_redraws must be >= 0");
   if (!(stop_recapture >= 0 && stop_recapture <= 1))
     return fail("stop_recapture must be in [0, 1]");
@@ -510,7 +513,8 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
                              const TraceTestOptions& options,
                              const MonodromyCallbacks& other_callbacks,
                              const std::atomic<bool>* interrupt,
-                             const std::vector<VectorXc>& known_other) {
+                             const std::vector<VectorXc>& known_other,
+                             const GraphProgressCallback& graph_progress) {
   const Clock::time_point started = Clock::now();
   TraceTestResult result;
   result.solutions = static_cast<std::int64_t>(solutions.size());
@@ -604,37 +608,111 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     }
     return true;
   };
-  MonodromyOptions search_options = options.monodromy;
-  // A probe with the same options walked the loops of this seed already: walking them again
-  // from its points would find nothing new and count as stale.
-  if (!known_other.empty()) search_options.seed = options.monodromy.seed * 7919 + 0x51ed;
-  if (options.budget_seconds > 0) {
-    const double left = options.budget_seconds - SecondsSince(started);
-    search_options.time_limit_seconds = std::max(left, 1e-3);
-  }
-  MonodromySolver other_solver(family.system, {}, search_options);
-  result.other_monodromy = other_solver.Solve(family.base, other_starts, callbacks, interrupt);
+  const SolutionSet* other_set = nullptr;
+  std::unique_ptr<MonodromySolver> other_solver;
+  std::unique_ptr<GraphSearch> graph;
   auto search_ended_early = [&]() {
+    if (graph) {
+      const GraphSearchEnd end = result.other_graph.end;
+      if (end == GraphSearchEnd::kTimeLimit) budget_hit = true;
+      return end == GraphSearchEnd::kInterrupted || budget_hit;
+    }
     const MonodromyTermination t = result.other_monodromy.termination;
     if (t == MonodromyTermination::kTimeLimit) budget_hit = true;
     return t == MonodromyTermination::kInterrupted || budget_hit;
   };
-  if (!search_ended_early()) evaluate(other_solver.solutions());
+  if (options.other_search == OtherSearch::kGraph) {
+    GraphSearchOptions graph_options;
+    graph_options.threads = options.monodromy.threads;
+    graph_options.tracker = options.monodromy.tracker;
+    graph_options.tolerance = options.monodromy.tolerance;
+    graph_options.max_condition = options.monodromy.max_condition;
+    graph_options.loop_scale_floor = options.monodromy.loop_scale_floor;
+    graph_options.seed = options.monodromy.seed * 7919 + 0x9a4f;
+    graph_options.cycles = options.graph_cycles;
+    graph_options.max_cycles = options.graph_max_cycles;
+    if (options.budget_seconds > 0) {
+      graph_options.time_limit_seconds =
+          std::max(options.budget_seconds - SecondsSince(started), 1e-3);
+    }
+    graph = std::make_unique<GraphSearch>(family.system, family.base, graph_options);
+    std::int64_t last_known = 0;
+    int stale_cycles = 0;
+    // At each closure: a pass ends the search; a failure with every pencil path behaving says
+    // W′ (or W) is short, and a larger graph (one more cycle) looks further; pencil failures
+    // are for the redraws below.
+    auto accept = [&](const SolutionSet& other) {
+      if (over_budget()) {
+        budget_hit = true;
+        return true;
+      }
+      evaluate(other);
+      if (!verdict.passed && narrow_miss(verdict) &&
+          result.pencil_redraws < options.pencil_redraws &&
+          static_cast<std::int64_t>(pencil_paths->num_points()) <=
+              options.pencil_redraw_max_points) {
+        redraw(other);
+      }
+      if (verdict.passed) {
+        result.stopped_on_pass = true;
+        return true;
+      }
+      if (verdict.failures > 0 || verdict.jumps > 0 || narrow_miss(verdict)) return true;
+      // A short W makes every closure fail, and more cycles cannot help it: stop once
+      // enough cycles in a row found no new point of W′, at least one, and as many as
+      // graph_stale_min_paths paths of such cycles buy (2 paths per point per cycle), so
+      // that small families, whose cycles move few points, still get many.
+      const std::int64_t known = other.num_points();
+      stale_cycles = known > last_known ? 0 : stale_cycles + 1;
+      last_known = known;
+      const double allowed =
+          std::max(1.0, std::ceil(static_cast<double>(options.graph_stale_min_paths) /
+                                  (2.0 * static_cast<double>(std::max<std::int64_t>(known, 1)))));
+      if (stale_cycles >= allowed) return true;
+      ++result.other_extra_looks;
+      return false;
+    };
+    result.other_graph = graph->Run(other_starts, accept, graph_progress, interrupt);
+    other_set = &graph->base_solutions();
+    if (result.other_graph.end == GraphSearchEnd::kTimeLimit) budget_hit = true;
+    result.other_monodromy.paths_tracked = result.other_graph.paths;
+    result.other_monodromy.segments_tracked = result.other_graph.paths;
+    result.other_monodromy.path_failures = result.other_graph.failures;
+    if (result.other_graph.end == GraphSearchEnd::kInterrupted) {
+      result.other_monodromy.termination = MonodromyTermination::kInterrupted;
+    }
+    // A closure that was not accepted for lack of cycles still has its verdict; none is owed
+    // after a search cut short.
+  } else {
+    MonodromyOptions search_options = options.monodromy;
+    // A probe with the same options walked the loops of this seed already: walking them again
+    // from its points would find nothing new and count as stale.
+    if (!known_other.empty()) search_options.seed = options.monodromy.seed * 7919 + 0x51ed;
+    if (options.budget_seconds > 0) {
+      const double left = options.budget_seconds - SecondsSince(started);
+      search_options.time_limit_seconds = std::max(left, 1e-3);
+    }
+    other_solver = std::make_unique<MonodromySolver>(family.system, std::vector<SymmetryMap>{},
+                                                     search_options);
+    result.other_monodromy = other_solver->Solve(family.base, other_starts, callbacks, interrupt);
+    other_set = &other_solver->solutions();
+    if (!search_ended_early()) evaluate(*other_set);
 
-  // A failing test whose paths all behaved says W or W′ is incomplete. The W′ search stopped on
-  // odds, not proof, and looking further costs only its own loops and the pencil paths of the
-  // points it adds, while the alternative is a failed certificate: search W′ again (as many
-  // stale loops again) up to other_extra_looks times, and test again whenever it grew.
-  for (int look = 0; look < options.other_extra_looks && !verdict.passed && !narrow_miss(verdict) &&
-                     verdict.failures == 0 && verdict.jumps == 0 && !search_ended_early() &&
-                     !Interrupted(interrupt);
-       ++look) {
-    MonodromyState state = other_solver.State();
-    state.stale = 0;
-    result.other_monodromy = other_solver.Resume(state, callbacks, interrupt);
-    ++result.other_extra_looks;
-    if (search_ended_early()) break;
-    evaluate(other_solver.solutions());
+    // A failing test whose paths all behaved says W or W′ is incomplete. The W′ search stopped
+    // on odds, not proof, and looking further costs only its own loops and the pencil paths of
+    // the points it adds, while the alternative is a failed certificate: search W′ again (as
+    // many stale loops again) up to other_extra_looks times, and test again whenever it grew.
+    for (int look = 0; look < options.other_extra_looks && !verdict.passed &&
+                       !narrow_miss(verdict) && verdict.failures == 0 && verdict.jumps == 0 &&
+                       !search_ended_early() && !Interrupted(interrupt);
+         ++look) {
+      MonodromyState state = other_solver->State();
+      state.stale = 0;
+      result.other_monodromy = other_solver->Resume(state, callbacks, interrupt);
+      ++result.other_extra_looks;
+      if (search_ended_early()) break;
+      evaluate(*other_set);
+    }
   }
 
   // Pencil paths that failed even on their detours leave the verdict open, not negative: a
@@ -645,7 +723,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
          !search_ended_early() && !over_budget() && !Interrupted(interrupt) &&
          static_cast<std::int64_t>(pencil_paths->num_points()) <=
              options.pencil_redraw_max_points) {
-    redraw(other_solver.solutions());
+    redraw(*other_set);
   }
 
   result.residual = verdict.residual;
@@ -677,8 +755,10 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   } else if (budget_hit && !result.passed) {
     result.status = TraceTestStatus::kBudget;
     result.message = "the time budget ran out after " + std::to_string(result.other_solutions) +
-                     " points of W' (" + std::to_string(result.other_monodromy.loops.size()) +
-                     " loops)";
+                     " points of W' (" +
+                     (graph ? std::to_string(result.other_graph.paths) + " paths"
+                            : std::to_string(result.other_monodromy.loops.size()) + " loops") +
+                     ")";
   }
   return result;
 }

@@ -27,10 +27,12 @@
 #pragma once
 
 #include "src/core/types.h"
+#include "src/solver/graph_search.h"
 #include "src/solver/monodromy.h"
 #include "src/solver/system.h"
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,6 +49,18 @@ enum class TraceTestStatus {
 };
 
 std::string_view ToString(TraceTestStatus status);
+
+// How the W′ search runs.
+enum class OtherSearch {
+  // Closure under a fixed graph of parameter points (graph_search.h): one path per point of
+  // W′ per edge, the test evaluated at each closure, one more cycle when it fails.
+  kGraph,
+  // MonodromySolver's random loops, stopped on its stale-loop rule or a passing evaluation
+  // after a loop that recaptured stop_recapture of its endpoints.
+  kLoops,
+};
+
+using GraphProgressCallback = std::function<void(const GraphSearchProgress&)>;
 
 struct TraceTestOptions {
   std::uint64_t seed = 1;
@@ -77,8 +91,17 @@ struct TraceTestOptions {
   double stop_recapture = 0.999;
   // Wall-clock budget of the W′ search and the pencil in seconds; 0 = none.
   double budget_seconds = 0;
-  // Monodromy for W′.
+  // Monodromy for W′ (its tracker, tolerance, threads and seed serve the graph search too).
   MonodromyOptions monodromy;
+  OtherSearch other_search = OtherSearch::kGraph;
+  // The graph search's cycles at the start, and at most after failed closures.
+  int graph_cycles = 2;
+  int graph_max_cycles = 40;
+  // A failing closure adds a cycle until cycles that found no new point of W′ in a row have
+  // tracked this many paths together (at least one such cycle): a short W fails every
+  // closure, and a large W′ is complete after its first, while the cycles of a small family
+  // move few points each (Katsura-6: 54 or 56 of 64 after two).
+  std::int64_t graph_stale_min_paths = 2000;
   // Start the W′ search also from one path out of each point of W (SeedOtherPoints in
   // trace_certificate.cc): #W single segments in place of the search's first, growing loops.
   bool seed_from_solutions = true;
@@ -108,15 +131,17 @@ struct TraceTestResult {
   std::int64_t paths_tracked = 0;    // pencil paths plus W′ monodromy paths
   std::int64_t path_failures = 0;
   std::int64_t pencil_retries = 0;  // pencil paths tried again after a failure
-  int other_extra_looks = 0;        // further W′ searches after a failing verdict
-  int pencil_redraws = 0;           // whole pencils tracked again after failed paths
-  bool stopped_on_pass = false;     // the W′ search ended at a passing evaluation
-  double seconds = 0;               // W′ search and pencil
-  std::string direction;            // "all" or the parameter names
-  std::string form;                 // "random" or the variable names
-  std::string form_assumption;      // options.form_assumption when the trace used it
+  int other_extra_looks = 0;     // further W′ searches (or graph cycles) after a failing verdict
+  int pencil_redraws = 0;        // whole pencils tracked again after failed paths
+  bool stopped_on_pass = false;  // the W′ search ended at a passing evaluation
+  double seconds = 0;            // W′ search and pencil
+  std::string direction;         // "all" or the parameter names
+  std::string form;              // "random" or the variable names
+  std::string form_assumption;   // options.form_assumption when the trace used it
   std::string message;
-  MonodromySummary other_monodromy;  // the loop log of the W′ search
+  // The loop log of the W′ search (kLoops); with kGraph only its path counts and termination.
+  MonodromySummary other_monodromy;
+  GraphSearchSummary other_graph;  // the W′ search (kGraph)
 };
 
 // Runs the test for the claimed solution set W (every point, not just class
@@ -127,7 +152,8 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
                              const TraceTestOptions& options,
                              const MonodromyCallbacks& other_callbacks = {},
                              const std::atomic<bool>* interrupt = nullptr,
-                             const std::vector<VectorXc>& known_other = {});
+                             const std::vector<VectorXc>& known_other = {},
+                             const GraphProgressCallback& graph_progress = {});
 
 // A short W′ search for one pencil, to estimate #W′ (and so the cost of the test) before
 // committing to it: the same auxiliary family and start as RunTraceTest with these options,

@@ -114,8 +114,7 @@ TEST(TraceTest, AFormWhoseVariablesDoNotSeparateTheSolutionsFails) {
   const TraceTestResult result =
       RunTraceTest(solved.system, solved.parameters, solved.solutions, options);
   EXPECT_FALSE(result.passed);
-  EXPECT_NE(result.message.find("share the form's variables"), std::string::npos)
-      << result.message;
+  EXPECT_NE(result.message.find("share the form's variables"), std::string::npos) << result.message;
 }
 
 // A W′ search that stops after a single loop without a new point (no bound on the odds) often
@@ -127,6 +126,7 @@ TEST(TraceTest, LooksFurtherForTheOtherSolutionsBeforeFailingACompleteSet) {
   int looked = 0;
   for (std::uint64_t seed = 1; seed <= 12; ++seed) {
     TraceTestOptions options = Options(seed);
+    options.other_search = OtherSearch::kLoops;
     options.monodromy.stale_loops = 1;
     options.monodromy.stale_miss_bound = 0;
     options.other_extra_looks = 4;
@@ -142,6 +142,41 @@ TEST(TraceTest, LooksFurtherForTheOtherSolutionsBeforeFailingACompleteSet) {
     looked += result.other_extra_looks > 0 ? 1 : 0;
   }
   EXPECT_GT(looked, 0);
+}
+
+// The graph search and the loop search are two independent ways to W′: on complete sets both
+// pass with the same #W′, and on a set missing one point both fail.
+TEST(TraceTest, TheGraphAndTheLoopSearchFindTheSameOtherSolutions) {
+  for (const PolynomialSystem& system : {DenseQuadraticFamily(5), KatsuraFamily(5)}) {
+    const SolvedFamily solved = SolveFamilyByMonodromy(system, 3);
+    ASSERT_EQ(solved.solutions.size(), 32u);
+    std::vector<VectorXc> short_set(solved.solutions.begin() + 1, solved.solutions.end());
+    for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+      std::int64_t other[2] = {0, 0};
+      for (OtherSearch search : {OtherSearch::kGraph, OtherSearch::kLoops}) {
+        TraceTestOptions options = Options(seed);
+        options.other_search = search;
+        const TraceTestResult complete =
+            RunTraceTest(solved.system, solved.parameters, solved.solutions, options);
+        EXPECT_TRUE(complete.passed) << "seed " << seed << " " << complete.message;
+        other[search == OtherSearch::kGraph ? 0 : 1] = complete.other_solutions;
+        EXPECT_EQ(complete.other_graph.nodes > 0, search == OtherSearch::kGraph);
+        const TraceTestResult missing =
+            RunTraceTest(solved.system, solved.parameters, short_set, options);
+        EXPECT_FALSE(missing.passed) << "seed " << seed;
+        EXPECT_EQ(missing.status, TraceTestStatus::kFailed) << "seed " << seed;
+        if (search == OtherSearch::kGraph) {
+          // The short W failed every closure; cycles were added until enough found nothing.
+          EXPECT_GE(missing.other_extra_looks, 1) << "seed " << seed;
+          EXPECT_EQ(missing.other_graph.cycles, options.graph_cycles + missing.other_extra_looks);
+          EXPECT_EQ(missing.other_graph.closures, missing.other_extra_looks + 1);
+          EXPECT_LT(missing.other_graph.cycles, options.graph_max_cycles);
+        }
+      }
+      EXPECT_EQ(other[0], other[1]) << "seed " << seed;
+      EXPECT_GT(other[0], 0);
+    }
+  }
 }
 
 }  // namespace
