@@ -89,11 +89,10 @@ std::optional<SolutionSet> DistinctSet(const CertifyArgs& args, const Polynomial
 void PrintCertification(const CertifyArgs& args, const CertificationResult& result) {
   const TraceTestResult& trace = result.trace;
   std::printf(
-      "trace test: %s, residual %.3g (bending %.3g), %lld solutions, %lld other solutions, "
-      "direction %s, form %s, at the %s%s%s\n",
-      VerdictWord(trace), trace.residual, trace.bending_residual,
-      static_cast<long long>(trace.solutions), static_cast<long long>(trace.other_solutions),
-      trace.direction.c_str(), trace.form.c_str(),
+      "trace test: %s, %s, %lld solutions, %lld other solutions, direction %s, form %s, at "
+      "the %s%s%s\n",
+      VerdictWord(trace), ResidualText(trace).c_str(), static_cast<long long>(trace.solutions),
+      static_cast<long long>(trace.other_solutions), trace.direction.c_str(), trace.form.c_str(),
       result.point == "random" ? "random point" : "task", trace.message.empty() ? "" : "; ",
       trace.message.c_str());
   if (trace.passed) {

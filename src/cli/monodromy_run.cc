@@ -723,6 +723,14 @@ const char* VerdictWord(const TraceTestResult& trace) {
   }
 }
 
+std::string ResidualText(const TraceTestResult& trace) {
+  if (!trace.evaluated) return "no verdict";
+  char text[80];
+  std::snprintf(text, sizeof text, "residual %.3g (bending %.3g)", trace.residual,
+                trace.bending_residual);
+  return text;
+}
+
 MonodromyCallbacks OtherSolutionsProgress() {
   MonodromyCallbacks callbacks;
   callbacks.on_loop = [](const LoopRecord& r, const SolutionSet&) {
@@ -1318,7 +1326,19 @@ std::string BudgetPrediction(const TraceTestResult& trace, const PencilProbeRepo
           ? static_cast<double>(trace.other_graph.paths) / kSegmentsPerLoopPath
           : static_cast<double>(trace.other_monodromy.paths_tracked);
   const double rate = loop_paths / std::max(trace.seconds, 1e-3);
-  const double estimate = std::max(probe.estimate, static_cast<double>(trace.other_solutions));
+  const double known =
+      std::max(static_cast<double>(probe.known), static_cast<double>(trace.other_solutions));
+  if (!std::isfinite(probe.estimate)) {
+    // No recapture in the probe's loops: W' is large, but how large is not known.
+    const double at_least = PredictedTestSeconds(known, trace.solutions, std::max(rate, 1.0));
+    std::snprintf(line, sizeof line,
+                  "; the probe's loops recaptured too little to estimate W': it has more than "
+                  "%.0f points, a test of more than %.0f s (rerun with --certify-budget 0 for no "
+                  "limit)",
+                  known, at_least);
+    return line;
+  }
+  const double estimate = std::max(probe.estimate, known);
   const double predicted = PredictedTestSeconds(estimate, trace.solutions, std::max(rate, 1.0));
   std::snprintf(line, sizeof line,
                 "; the probe predicted W' of about %.0f points, a test of about %.0f s in all "
@@ -1397,11 +1417,9 @@ CertificationResult CertifyRun(MonodromySolver& solver, const MonodromyFlags& fl
     if (out.point.empty()) return out;  // invalid --trace-direction or --trace-form
     ++out.rounds;
     if (!flags.quiet) {
-      std::fprintf(stderr,
-                   "trace test (round %d): %s, residual %.3g (bending %.3g), %lld other "
-                   "solutions%s%s\n",
-                   out.rounds, VerdictWord(out.trace), out.trace.residual,
-                   out.trace.bending_residual, static_cast<long long>(out.trace.other_solutions),
+      std::fprintf(stderr, "trace test (round %d): %s, %s, %lld other solutions%s%s\n", out.rounds,
+                   VerdictWord(out.trace), ResidualText(out.trace).c_str(),
+                   static_cast<long long>(out.trace.other_solutions),
                    out.trace.message.empty() ? "" : "; ", out.trace.message.c_str());
     }
     // A budget that ran out stays out: more rounds would only take longer.

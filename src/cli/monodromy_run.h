@@ -102,6 +102,9 @@ struct CertifyFlags {
 const char* VerdictWord(const TraceTestResult& trace);
 
 // The search for W' can be long: callbacks that report each of its loops on stderr.
+// "residual R (bending B)" of a test's verdict, or "no verdict" when the pencil was never
+// evaluated (a search cut short by the budget or Ctrl-C).
+std::string ResidualText(const TraceTestResult& trace);
 MonodromyCallbacks OtherSolutionsProgress();
 // Progress lines of the graph search for W′ (TraceTestOptions::other_search kGraph).
 GraphProgressCallback OtherSolutionsGraphProgress();

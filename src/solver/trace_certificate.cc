@@ -570,6 +570,7 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
     pencil_paths->Sync(other);
     pencil_paths->TrackNew();
     verdict = pencil_paths->Evaluate();
+    result.evaluated = true;
   };
   // A new t1 for every point so far (see narrow_miss); the verdict is the new pencil's.
   auto redraw = [&](const SolutionSet& other) {
@@ -729,7 +730,10 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   result.residual = verdict.residual;
   result.bending_residual = verdict.bending_residual;
   result.passed = verdict.passed;
-  result.other_solutions = static_cast<std::int64_t>(pencil_paths->num_points() - solutions.size());
+  // The points of W′ found, whether or not the pencil reached them (a search cut short).
+  result.other_solutions =
+      other_set ? static_cast<std::int64_t>(other_set->num_points())
+                : static_cast<std::int64_t>(pencil_paths->num_points() - solutions.size());
   result.paths_tracked +=
       result.other_monodromy.paths_tracked + pencil_paths->paths() + repencil_paths;
   result.path_failures += result.other_monodromy.path_failures + verdict.failures;

@@ -122,7 +122,8 @@ struct TraceTestResult {
   bool performed = false;
   bool passed = false;
   TraceTestStatus status = TraceTestStatus::kNotRun;
-  double residual = 0;  // linearity defect relative to Σ‖point‖
+  bool evaluated = false;  // the pencil was evaluated (residuals below are a verdict's)
+  double residual = 0;     // linearity defect relative to Σ‖point‖
   // The same defect relative to Σ‖d_k‖, d_k the k-th point's own departure from linear
   // motion: a missing point of small norm shows here as ‖d_z‖/Σ‖d_k‖ however large the others.
   double bending_residual = 0;
