@@ -29,8 +29,13 @@ TEST_F(CommandLineTest, ARunAndCertifyAgreeAndAnUncertifiedPointIsFlaggedNotExit
   const std::string run = Path("run");
   const CommandResult solved = RunSynth("solve " + task + " --quiet --certify --out " + run);
   ASSERT_EQ(solved.exit_code, 0) << solved.output;
+  const Expected<std::string> run_log = ReadTextFile(run + "/trace_search.csv");
+  ASSERT_TRUE(run_log.has_value());
   const CommandResult certified = RunSynth("certify " + run + " --quiet");
   EXPECT_EQ(certified.exit_code, solved.exit_code) << certified.output;
+  // synth certify logs its own W' search beside the run's, which it leaves as it was.
+  EXPECT_EQ(ReadTextFile(run + "/trace_search.csv").value_or(""), *run_log);
+  EXPECT_TRUE(std::filesystem::exists(run + "/certificate_search.csv"));
 
   // The same set with its first point moved by 1e-5: still an approximation of that solution
   // (the trace test passes), but no longer one Krawczyk's method certifies.

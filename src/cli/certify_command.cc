@@ -144,7 +144,7 @@ int RunCertify(CertifyArgs& args) {
   PrintCertification(args, result);
   if (!args.directory.empty()) {
     nlohmann::json certificate;
-    AddCertification(args.directory, result, certificate);
+    AddCertification(args.directory, result, certificate, "certificate_");
     WriteOutput(args.directory, "certificate.json", certificate.dump(2) + "\n");
   }
   // The rule of a run on the same set (CertificationExitCode): a solutions file carries no

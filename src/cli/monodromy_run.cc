@@ -1468,7 +1468,7 @@ CertificationResult CertifyIfRequested(MonodromySolver& solver, const MonodromyF
 }
 
 void AddCertification(const std::string& directory, const CertificationResult& c,
-                      nlohmann::json& summary) {
+                      nlohmann::json& summary, const std::string& log_prefix) {
   nlohmann::json trace = {{"performed", c.trace.performed},
                           {"passed", c.trace.passed},
                           {"residual", JsonNumber(c.trace.residual)},
@@ -1544,11 +1544,11 @@ void AddCertification(const std::string& directory, const CertificationResult& c
              std::to_string(g.known_at_base) + "," + std::to_string(g.new_at_base) + "," +
              std::to_string(g.pending) + "," + FormatNumber(g.seconds) + "\n";
     }
-    WriteOutput(directory, "trace_search.csv", csv);
+    WriteOutput(directory, log_prefix + "search.csv", csv);
   } else if (c.trace.performed) {
     EstimatorOptions estimator;
     const std::vector<LoopCounts> counts = Counts(c.trace.other_monodromy.loops);
-    WriteOutput(directory, "trace_loops.csv",
+    WriteOutput(directory, log_prefix + "loops.csv",
                 FormatLoopsCsv(c.trace.other_monodromy.loops, EstimateLoops(counts, estimator)));
   }
 }

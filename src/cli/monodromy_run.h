@@ -206,9 +206,12 @@ CertificationResult CertifyIfRequested(MonodromySolver& solver, const MonodromyF
                                        const CertifyFlags& certify, const std::string& directory,
                                        MonodromyRunResult& result);
 
-// Adds the certification columns and summary fields; writes trace_loops.csv.
+// Adds the certification fields to summary and writes the W' search's log into directory as
+// <log_prefix>search.csv (graph search) or <log_prefix>loops.csv (loop search): a run's
+// "trace_", synth certify's "certificate_", so that certifying a run directory again does not
+// replace the run's own log.
 void AddCertification(const std::string& directory, const CertificationResult& certification,
-                      nlohmann::json& summary);
+                      nlohmann::json& summary, const std::string& log_prefix = "trace_");
 
 // False (after printing why) when --linear-solver block was asked for a system that declares
 // no block-arrow structure: a bad flag, refused before any work.

@@ -139,13 +139,26 @@ void PrintErrors(const ErrorList& errors) {
 namespace {
 
 // Every file a synth command writes into a run directory (and drawings/, synth draw's).
-constexpr std::array<const char*, 18> kRunFiles = {
-    "certificate.json", "checkpoint.txt",       "configurations.csv",
-    "estimates.svg",    "fit_errors.csv",       "linkages.csv",
-    "loops.csv",        "parameters.csv",       "paths.csv",
-    "run.json",         "solutions.csv",        "summary.json",
-    "system.yaml",      "tasks.yaml",           "trace_loops.csv",
-    "trace_search.csv", "target_solutions.csv", "drawings"};
+constexpr std::array<const char*, 20> kRunFiles = {"certificate_loops.csv",
+                                                   "certificate_search.csv",
+                                                   "certificate.json",
+                                                   "checkpoint.txt",
+                                                   "configurations.csv",
+                                                   "estimates.svg",
+                                                   "fit_errors.csv",
+                                                   "linkages.csv",
+                                                   "loops.csv",
+                                                   "parameters.csv",
+                                                   "paths.csv",
+                                                   "run.json",
+                                                   "solutions.csv",
+                                                   "summary.json",
+                                                   "system.yaml",
+                                                   "tasks.yaml",
+                                                   "trace_loops.csv",
+                                                   "trace_search.csv",
+                                                   "target_solutions.csv",
+                                                   "drawings"};
 
 // ".NAME.tmp.PID.K": the temporary file of an atomic write (file_util.h).
 std::optional<long> TemporaryFileOwner(const std::string& name) {
