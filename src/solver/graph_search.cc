@@ -1,7 +1,9 @@
 #include "src/solver/graph_search.h"
 
+#include "src/core/check.h"
 #include "src/core/parallel_for.h"
 #include "src/core/random.h"
+#include "src/core/stopwatch.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/monodromy.h"
 #include "src/solver/solution_set.h"
@@ -13,11 +15,7 @@
 namespace synth {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
+using Clock = SteadyClock;
 
 // pair values other than a point index.
 constexpr int kUntracked = -1;
@@ -83,6 +81,8 @@ GraphSearch::GraphSearch(const PolynomialSystem& system, const VectorXc& base,
       symmetries_(std::move(symmetries)),
       base_(base),
       options_(std::move(options)) {
+  std::string why;
+  SYNTH_CHECK(options_.Validate(&why), "GraphSearch", "invalid options: " + why);
   options_.tracker.max_condition = options_.max_condition;
   AddNode();  // the base
   AddNode();  // the hub

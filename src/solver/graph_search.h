@@ -49,6 +49,8 @@ struct GraphSearchOptions {
   int chunk = 4096;               // paths between progress calls and budget checks
   double time_limit_seconds = 0;  // 0 = none
 
+  // False, with the name of the first bad field in *why, when an option is out of range.
+  // GraphSearch requires valid options (a broken precondition stops the program).
   bool Validate(std::string* why) const;
 };
 

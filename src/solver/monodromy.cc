@@ -2,6 +2,7 @@
 
 #include "src/core/parallel_for.h"
 #include "src/core/random.h"
+#include "src/core/stopwatch.h"
 
 #include <algorithm>
 #include <chrono>
@@ -16,11 +17,7 @@
 namespace synth {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 constexpr MonodromyTermination kAllTerminations[] = {
     MonodromyTermination::kNotRun,      MonodromyTermination::kStaleLoops,

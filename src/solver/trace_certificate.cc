@@ -2,6 +2,7 @@
 
 #include "src/core/parallel_for.h"
 #include "src/core/random.h"
+#include "src/core/stopwatch.h"
 #include "src/solver/evaluator.h"
 #include "src/solver/linear_solver.h"
 #include "src/solver/tracker.h"
@@ -54,11 +55,7 @@ bool TraceTestOptions::Validate(std::string* why) const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-double SecondsSince(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+using Clock = SteadyClock;
 
 // F(x; p* + λ v) with λ the variable after x: parameter j becomes p*_j + λ v_j, or stays a
 // parameter (P_j + λ v_j) when keep_parameters is set.
@@ -520,6 +517,10 @@ TraceTestResult RunTraceTest(const PolynomialSystem& system, const VectorXc& p_s
   result.solutions = static_cast<std::int64_t>(solutions.size());
   if (solutions.empty() || system.num_parameters() == 0) {
     result.message = solutions.empty() ? "no solutions to test" : "the system has no parameters";
+    return result;
+  }
+  if (std::string why; !options.Validate(&why)) {
+    result.message = "invalid options: " + why;
     return result;
   }
   RandomStream rng(options.seed, 0x7ace);

@@ -144,6 +144,17 @@ TEST(TraceTest, LooksFurtherForTheOtherSolutionsBeforeFailingACompleteSet) {
   EXPECT_GT(looked, 0);
 }
 
+TEST(TraceTest, InvalidOptionsAreReportedNotRun) {
+  const SolvedFamily solved = SolveFamilyByMonodromy(DenseQuadraticFamily(3), 1);
+  TraceTestOptions options = Options(1);
+  options.graph_max_cycles = 1;  // below graph_cycles
+  const TraceTestResult result =
+      RunTraceTest(solved.system, solved.parameters, solved.solutions, options);
+  EXPECT_FALSE(result.performed);
+  EXPECT_FALSE(result.passed);
+  EXPECT_NE(result.message.find("graph_max_cycles"), std::string::npos) << result.message;
+}
+
 // The graph search and the loop search are two independent ways to W′: on complete sets both
 // pass with the same #W′, and on a set missing one point both fail.
 TEST(TraceTest, TheGraphAndTheLoopSearchFindTheSameOtherSolutions) {
