@@ -2,6 +2,7 @@
 
 #include "src/core/parallel_for.h"
 #include "src/solver/ball.h"
+#include "src/solver/interval_matrix.h"
 #include "src/solver/linear_solver.h"
 
 #include <algorithm>
@@ -65,6 +66,12 @@ struct CertifyWorkspace {
         registers(static_cast<std::size_t>(evaluator.jacobian_register_count())),
         point(static_cast<std::size_t>(n)),
         box(static_cast<std::size_t>(n)),
+        pattern(SparsePattern::FromPositions(n, evaluator.jacobian_positions())),
+        product(pattern),
+        mag_re(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        mag_im(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
+        offset_re(static_cast<std::size_t>(n)),
+        offset_im(static_cast<std::size_t>(n)),
         parameters(static_cast<std::size_t>(evaluator.num_parameters())),
         values(static_cast<std::size_t>(n)),
         interval_jacobian(static_cast<std::size_t>(n) * static_cast<std::size_t>(n)),
@@ -104,6 +111,10 @@ struct CertifyWorkspace {
   std::vector<std::vector<int>> column_rows;       // rows j with ∂F_j/∂x_k ≢ 0, per k
   std::vector<ComplexInterval> point;              // x̃ as point intervals
   std::vector<ComplexInterval> box;                // X, rounded outward
+  SparsePattern pattern;                           // structural nonzeros of J
+  IdentityMinusProductWorkspace product;           // scratch of BoundIdentityMinusProduct
+  std::vector<double> mag_re, mag_im;              // bounds of |Re|, |Im| of I − Y·J(X)
+  std::vector<double> offset_re, offset_im;        // bounds of |Re|, |Im| of X − x̃
   std::vector<ComplexInterval> parameters;         // p as point intervals
   std::vector<ComplexInterval> values;             // F(x̃) or F(X) (discarded)
   std::vector<ComplexInterval> interval_jacobian;  // J(x̃) or J(X), column-major
@@ -153,33 +164,49 @@ BoxSearch SearchBoxes(const Evaluator& evaluator, double growth, int max_attempt
     }
     evaluator.EvaluateWithJacobianGeneric(ws.box.data(), ws.parameters.data(), ws.values.data(),
                                           ws.interval_jacobian.data(), ws.registers.data());
-    // K_i = x̃_i − (Y F(x̃))_i + Σ_k (δ_ik − Σ_j Y_ij J_jk(X)) (X_k − x̃_k).
-    bool inside = true;
-    double contraction = 0;
-    for (int i = 0; i < n; ++i) {
-      const std::size_t si = static_cast<std::size_t>(i);
-      ComplexInterval k_i = ws.point[si] - ws.newton[si];
-      double row_norm = 0;
+    // K_i = x̃_i − (Y F(x̃))_i + Σ_k M_ik (X_k − x̃_k) with M = I − Y·J(X). |Re M_ik| and
+    // |Im M_ik| are bounded in midpoint-radius form (interval_matrix.h); D_k = X_k − x̃_k lies
+    // in the rectangle box − point, so the real part of the sum lies within ±Σ_k (|Re M_ik|·
+    // |Re D_k| + |Im M_ik|·|Im D_k|) (the imaginary part pairs them the other way round).
+    bool inside = BoundIdentityMinusProduct(ws.inverse, ws.interval_jacobian, ws.pattern,
+                                            ws.product, ws.mag_re, ws.mag_im);
+    double contraction = std::numeric_limits<double>::infinity();
+    if (inside) {
+      contraction = 0;
       for (int k = 0; k < n; ++k) {
         const std::size_t sk = static_cast<std::size_t>(k);
-        ComplexInterval entry(i == k ? 1.0 : 0.0);
-        for (int j : ws.column_rows[sk]) {
-          entry -=
-              ComplexInterval(ws.inverse(i, j)) *
-              ws.interval_jacobian[static_cast<std::size_t>(j) + sk * static_cast<std::size_t>(n)];
-        }
-        row_norm += entry.real().Mag() + entry.imag().Mag();
-        k_i += entry * (ws.box[sk] - ws.point[sk]);
+        const ComplexInterval offset = ws.box[sk] - ws.point[sk];
+        ws.offset_re[sk] = offset.real().Mag();
+        ws.offset_im[sk] = offset.imag().Mag();
       }
-      contraction = std::max(contraction, row_norm);
-      ws.krawczyk[si] = k_i;
-      // The inward-rounded box x̃ ± r: K inside it means K inside the exact box.
-      const Complex c = ws.x[i];
-      const double r = ws.radii[si];
-      const ComplexInterval inner(
-          Interval::FromBounds(RoundUp(c.real() - r), RoundDown(c.real() + r)),
-          Interval::FromBounds(RoundUp(c.imag() - r), RoundDown(c.imag() + r)));
-      if (!inner.InteriorContains(k_i)) inside = false;
+      for (int i = 0; i < n; ++i) {
+        const std::size_t si = static_cast<std::size_t>(i);
+        double row_norm = 0, spread_re = 0, spread_im = 0;
+        for (int k = 0; k < n; ++k) {
+          const std::size_t sk = static_cast<std::size_t>(k);
+          const double m_re = ws.mag_re[si * static_cast<std::size_t>(n) + sk];
+          const double m_im = ws.mag_im[si * static_cast<std::size_t>(n) + sk];
+          row_norm = RoundUp(row_norm + RoundUp(m_re + m_im));
+          spread_re = RoundUp(spread_re + RoundUp(RoundUp(m_re * ws.offset_re[sk]) +
+                                                  RoundUp(m_im * ws.offset_im[sk])));
+          spread_im = RoundUp(spread_im + RoundUp(RoundUp(m_re * ws.offset_im[sk]) +
+                                                  RoundUp(m_im * ws.offset_re[sk])));
+        }
+        contraction = std::max(contraction, row_norm);
+        const ComplexInterval center = ws.point[si] - ws.newton[si];
+        const ComplexInterval k_i(Interval::FromBounds(RoundDown(center.real().lo() - spread_re),
+                                                       RoundUp(center.real().hi() + spread_re)),
+                                  Interval::FromBounds(RoundDown(center.imag().lo() - spread_im),
+                                                       RoundUp(center.imag().hi() + spread_im)));
+        ws.krawczyk[si] = k_i;
+        // The inward-rounded box x̃ ± r: K inside it means K inside the exact box.
+        const Complex c = ws.x[i];
+        const double r = ws.radii[si];
+        const ComplexInterval inner(
+            Interval::FromBounds(RoundUp(c.real() - r), RoundDown(c.real() + r)),
+            Interval::FromBounds(RoundUp(c.imag() - r), RoundDown(c.imag() + r)));
+        if (!inner.InteriorContains(k_i)) inside = false;
+      }
     }
     certificate.contraction = contraction;
     if (inside) {
@@ -542,7 +569,7 @@ void CertifyInto(const Evaluator& evaluator, const VectorXc& x_input, const Vect
   for (int i = 0; i < n; ++i) {
     ComplexInterval sum;
     for (int j = 0; j < n; ++j) {
-      sum += ComplexInterval(ws.inverse(i, j)) * ws.values[static_cast<std::size_t>(j)];
+      sum += Scale(ws.inverse(i, j), ws.values[static_cast<std::size_t>(j)]);
     }
     ws.newton[static_cast<std::size_t>(i)] = sum;
     newton_norm = std::max(newton_norm, sum.Mag());

@@ -3,6 +3,7 @@
 #include "src/core/random.h"
 #include "src/solver/ball.h"
 #include "src/solver/interval.h"
+#include "src/solver/interval_matrix.h"
 #include "src/solver/monodromy.h"
 #include "src/solver/start_pair.h"
 #include "src/solver/test_systems.h"
@@ -240,6 +241,17 @@ TEST(ComplexInterval, ProductsAndQuotientsEncloseTheLongDoubleResults) {
       ASSERT_TRUE(ContainsLong(x_over_y, s / t));
     }
   }
+}
+
+TEST(ComplexInterval, ScaleGivesTheBoundsOfTheProductWithAPointInterval) {
+  RandomStream rng(15, 1);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const Complex y(trial % 7 == 0 ? 0.0 : RandomDouble(rng, 30), RandomDouble(rng, 30));
+    const ComplexInterval b(RandomInterval(rng),
+                            trial % 5 == 0 ? Interval::Entire() : RandomInterval(rng));
+    ASSERT_EQ(Scale(y, b), ComplexInterval(y) * b) << y;
+  }
+  EXPECT_TRUE(Scale(std::numeric_limits<double>::infinity(), Interval(1.0)).IsEntire());
 }
 
 TEST(ComplexInterval, HullIntersectionContainmentMidpointAndRadius) {
@@ -554,6 +566,104 @@ bool BallContains(const DDBall& b, const qd_real& v) {
   return abs(v - qd_real(b.mid())) <= qd_real(b.rad());
 }
 
+// The exact max |Re M_ik| and |Im M_ik| over the interval matrix, M = I − Y·J, in quad-double:
+// each term is linear in one entry, so the range is |part of (δ − Σ Y·mid)| + Σ |Y|·half-width.
+void ExactIdentityMinusProduct(const MatrixXc& y, const std::vector<ComplexInterval>& jacobian,
+                               const SparsePattern& pattern, int i, int k, qd_real* re,
+                               qd_real* im) {
+  const std::size_t un = static_cast<std::size_t>(pattern.n);
+  qd_real sum_re(i == k ? 1.0 : 0.0), sum_im(0.0), rad_re(0.0), rad_im(0.0);
+  for (int e = pattern.column_start[static_cast<std::size_t>(k)];
+       e < pattern.column_start[static_cast<std::size_t>(k) + 1]; ++e) {
+    const int j = pattern.rows[static_cast<std::size_t>(e)];
+    const ComplexInterval& entry =
+        jacobian[static_cast<std::size_t>(j) + static_cast<std::size_t>(k) * un];
+    const qd_real mid_re = (qd_real(entry.real().lo()) + entry.real().hi()) / 2.0;
+    const qd_real mid_im = (qd_real(entry.imag().lo()) + entry.imag().hi()) / 2.0;
+    const qd_real half_re = (qd_real(entry.real().hi()) - entry.real().lo()) / 2.0;
+    const qd_real half_im = (qd_real(entry.imag().hi()) - entry.imag().lo()) / 2.0;
+    const qd_real yr(y(i, j).real()), yi(y(i, j).imag());
+    sum_re -= yr * mid_re - yi * mid_im;
+    sum_im -= yr * mid_im + yi * mid_re;
+    rad_re += abs(yr) * half_re + abs(yi) * half_im;
+    rad_im += abs(yr) * half_im + abs(yi) * half_re;
+  }
+  *re = abs(sum_re) + rad_re;
+  *im = abs(sum_im) + rad_im;
+}
+
+TEST(IdentityMinusProduct, BoundsTheExactRangeTightlyAlsoUnderCancellation) {
+  RandomStream rng(23, 1);
+  const int n = 7;
+  int checked = 0, cancelling = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    std::vector<int> positions;
+    for (int k = 0; k < n; ++k) {
+      for (int j = 0; j < n; ++j) {
+        if (j == k || rng.Uniform() < 0.5) positions.push_back(j + k * n);
+      }
+    }
+    const SparsePattern pattern = SparsePattern::FromPositions(n, positions);
+    ASSERT_EQ(pattern.rows.size(), positions.size());
+    MatrixXc centers = MatrixXc::Zero(n, n);
+    for (int position : positions) {
+      centers(position % n, position / n) = Complex(RandomDouble(rng, 12), RandomDouble(rng, 12));
+    }
+    // Half the trials take Y as the computed inverse of the centers, as Krawczyk's method
+    // does: then M is about u·cond and its double sums cancel.
+    const bool inverse = trial % 2 == 0;
+    MatrixXc y(n, n);
+    if (inverse) {
+      y = centers.inverse();
+    } else {
+      for (int i = 0; i < n; ++i) {
+        for (int j = 0; j < n; ++j) y(i, j) = Complex(RandomDouble(rng, 12), RandomDouble(rng, 12));
+      }
+    }
+    std::vector<ComplexInterval> jacobian(static_cast<std::size_t>(n * n));
+    for (int position : positions) {
+      const Complex c = centers(position % n, position / n);
+      const double width = trial % 3 == 0 ? 0.0 : std::ldexp(rng.Uniform(), -30);
+      jacobian[static_cast<std::size_t>(position)] =
+          ComplexInterval(Interval::Around(c.real(), width * std::abs(c.real())),
+                          Interval::Around(c.imag(), width * std::abs(c.imag())));
+    }
+    IdentityMinusProductWorkspace workspace(pattern);
+    std::vector<double> mag_re(static_cast<std::size_t>(n * n)), mag_im(mag_re.size());
+    ASSERT_TRUE(BoundIdentityMinusProduct(y, jacobian, pattern, workspace, mag_re, mag_im));
+    for (int i = 0; i < n; ++i) {
+      for (int k = 0; k < n; ++k) {
+        qd_real re, im;
+        ExactIdentityMinusProduct(y, jacobian, pattern, i, k, &re, &im);
+        const std::size_t at = static_cast<std::size_t>(i * n + k);
+        ASSERT_GE(qd_real(mag_re[at]), re) << trial << " " << i << " " << k;
+        ASSERT_GE(qd_real(mag_im[at]), im) << trial << " " << i << " " << k;
+        // Tight: over the exact range by no more than the rounding of the terms.
+        const double scale = y.row(i).cwiseAbs().maxCoeff() * centers.col(k).cwiseAbs().maxCoeff();
+        EXPECT_LE(mag_re[at], to_double(re) + 1e-13 * (1 + scale) * n);
+        EXPECT_LE(mag_im[at], to_double(im) + 1e-13 * (1 + scale) * n);
+        if (inverse && to_double(re) < 1e-6) ++cancelling;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, 400 * n * n);
+  EXPECT_GT(cancelling, 1000);
+
+  // An unbounded entry of the pattern is refused; entries outside the pattern are ignored.
+  const SparsePattern diagonal = SparsePattern::FromPositions(2, std::vector<int>{0, 3});
+  IdentityMinusProductWorkspace workspace(diagonal);
+  std::vector<double> mag_re(4), mag_im(4);
+  std::vector<ComplexInterval> jacobian(4, ComplexInterval(1.0));
+  jacobian[1] = ComplexInterval::Entire();
+  const MatrixXc identity = MatrixXc::Identity(2, 2);
+  ASSERT_TRUE(BoundIdentityMinusProduct(identity, jacobian, diagonal, workspace, mag_re, mag_im));
+  EXPECT_LT(mag_re[0], 1e-15);  // 1 − 1·1 = 0, up to the a-priori rounding bound
+  EXPECT_LT(mag_re[1], 1e-300);
+  jacobian[3] = ComplexInterval::Entire();
+  EXPECT_FALSE(BoundIdentityMinusProduct(identity, jacobian, diagonal, workspace, mag_re, mag_im));
+}
+
 TEST(DDBall, SumsProductsAndQuotientsEncloseTheQuadDoubleResults) {
   RandomStream rng(17, 1);
   for (int trial = 0; trial < 50000; ++trial) {
@@ -569,7 +679,9 @@ TEST(DDBall, SumsProductsAndQuotientsEncloseTheQuadDoubleResults) {
     ASSERT_TRUE(BallContains(a - b, x - y)) << trial;
     ASSERT_TRUE(BallContains(a * b, x * y)) << trial;
     const DDBall q = a / b;
-    if (q.IsBounded()) ASSERT_TRUE(BallContains(q, x / y)) << trial;
+    if (q.IsBounded()) {
+      ASSERT_TRUE(BallContains(q, x / y)) << trial;
+    }
   }
   // Radii propagate: [1 ± 0.5] · [2 ± 0.25] holds 1.5 · 2.25 and 0.5 · 1.75, and its
   // radius is at most the exact 1·0.25 + 0.5·2 + 0.5·0.25 plus rounding.
@@ -602,8 +714,12 @@ TEST(ComplexBall, ProductsAndQuotientsEncloseTheQuadDoubleResults) {
     ASSERT_TRUE(BallContains(p.imag(), ar * bi + ai * br));
     const ComplexBall q = a / b;
     const qd_real norm2 = br * br + bi * bi;
-    if (q.real().IsBounded()) ASSERT_TRUE(BallContains(q.real(), (ar * br + ai * bi) / norm2));
-    if (q.imag().IsBounded()) ASSERT_TRUE(BallContains(q.imag(), (ai * br - ar * bi) / norm2));
+    if (q.real().IsBounded()) {
+      ASSERT_TRUE(BallContains(q.real(), (ar * br + ai * bi) / norm2));
+    }
+    if (q.imag().IsBounded()) {
+      ASSERT_TRUE(BallContains(q.imag(), (ai * br - ar * bi) / norm2));
+    }
   }
 }
 

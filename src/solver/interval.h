@@ -170,6 +170,15 @@ class Interval {
     if (a.DisjointFrom(b)) return std::nullopt;
     return FromBounds(std::max(a.lo_, b.lo_), std::min(a.hi_, b.hi_));
   }
+  // a·x for an exact double a: the bounds of [a, a]·x (the same doubles) from two products
+  // instead of four. A non-finite a gives the whole line, as Interval(a) would.
+  friend Interval Scale(double a, const Interval& x) {
+    if (!std::isfinite(a)) return Entire();
+    if (a == 0.0) return Interval();
+    const double p = Product(a, x.lo_);
+    const double q = Product(a, x.hi_);
+    return a > 0.0 ? FromBounds(RoundDown(p), RoundUp(q)) : FromBounds(RoundDown(q), RoundUp(p));
+  }
   friend bool operator==(const Interval& a, const Interval& b) = default;
 
  private:
@@ -231,6 +240,12 @@ class ComplexInterval {
   }
   friend ComplexInterval operator*(const ComplexInterval& a, const ComplexInterval& b) {
     return {a.re_ * b.re_ - a.im_ * b.im_, a.re_ * b.im_ + a.im_ * b.re_};
+  }
+  // y·b for an exact complex y: ComplexInterval(y)·b (the same doubles) without the
+  // interval products of the point's bounds with themselves.
+  friend ComplexInterval Scale(Complex y, const ComplexInterval& b) {
+    return {Scale(y.real(), b.re_) - Scale(y.imag(), b.im_),
+            Scale(y.real(), b.im_) + Scale(y.imag(), b.re_)};
   }
   // The whole plane when b (or the enclosure of |b|²) contains 0.
   friend ComplexInterval operator/(const ComplexInterval& a, const ComplexInterval& b) {
