@@ -9,10 +9,8 @@ set -euo pipefail
 seed=${1:-1}
 task=${2:-tasks/alt-nine-points.yaml}
 synth=${SYNTH:-build/synth}
-mpirun=${MPIRUN:-mpirun}
-command -v "$mpirun" > /dev/null || { echo "bench/mpi_paths.sh: $mpirun not found" >&2; exit 2; }
-as_root=""
-[ "$(id -u)" -eq 0 ] && as_root="--allow-run-as-root"
+# shellcheck source=bench/mpi_launcher.sh
+source "$(dirname "$0")/mpi_launcher.sh"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 common="fourbar $task --seed $seed --no-certify --no-cache --quiet"
@@ -30,7 +28,7 @@ report() {  # report NAME DIR
 report "1 thread" "$work/t1"
 "$synth" $common --threads 2 --out "$work/t2" > "$work/t2.log" 2>&1
 report "2 threads" "$work/t2"
-"$mpirun" -np 2 --oversubscribe $as_root "$synth" $common --threads 1 --mpi --out "$work/mpi" \
+"$mpirun" -np 2 $mpi_flags "$synth" $common --threads 1 --mpi --out "$work/mpi" \
   > "$work/mpi.log" 2>&1
 report "2 MPI ranks x 1 thread" "$work/mpi"
 for run in t2 mpi; do

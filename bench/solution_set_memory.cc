@@ -21,6 +21,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 
 namespace {
@@ -74,6 +75,48 @@ int main(int argc, char** argv) {
               set.num_points(), set.num_classes(), n, insert_seconds);
   std::printf("resident: %.0f MiB, %.0f bytes per point (the coordinates alone: %d)\n",
               MiB(rss1 - rss0), per_point, 16 * n);
+
+  // Rank 0's share of each result at this size (docs/cluster-runs.md): the merge of a pass
+  // classifies every endpoint (FindClass, and InsertClass when it is new) and groups the
+  // starts by end class in a std::map. Known endpoints are perturbed by 1e-11 relative, as
+  // two trackings of one solution differ.
+  const int batch = 1000;
+  const int rounds = 20;
+  const int points_before = set.num_points();
+  std::vector<VectorXc> known_points, new_points;
+  for (int k = 0; k < batch * rounds; ++k) {
+    const int i = static_cast<int>(rng.Uniform() * set.num_points()) % set.num_points();
+    VectorXc y = set.point(i);
+    for (int j = 0; j < n; ++j) y[j] += 1e-11 * std::abs(y[j]) * rng.ComplexNormal();
+    known_points.push_back(y);
+    for (int j = 0; j < n; ++j) x[j] = rng.ComplexNormal();
+    new_points.push_back(x);
+  }
+  auto t_lookup = std::chrono::steady_clock::now();
+  int found = 0;
+  for (const VectorXc& y : known_points) found += set.FindClass(y, 1e-12) >= 0;
+  const double lookup_ms = 1e3 * Seconds(t_lookup) / rounds;
+  auto t_insert = std::chrono::steady_clock::now();
+  int inserted = 0;
+  for (const VectorXc& y : new_points) {
+    if (set.FindClass(y, 1e-12) < 0) {
+      set.InsertClass(y, p, 1e-12);
+      ++inserted;
+    }
+  }
+  const double insert_ms = 1e3 * Seconds(t_insert) / rounds;
+  // The grouping of a pass over every class: its cost per 1000 starts.
+  const int starts = set.num_classes();
+  auto t_group = std::chrono::steady_clock::now();
+  {
+    std::map<int, std::vector<int>> by_class;
+    for (int i = 0; i < starts; ++i) by_class[(i * 7919) % starts].push_back(i);
+  }
+  const double group_ms = 1e3 * Seconds(t_group) * batch / starts;
+  std::printf(
+      "per %d results at %d points: lookup of known points %.2f ms (%d of %d found), "
+      "lookup and insertion of new classes %.2f ms (%d inserted), grouping by class %.2f ms\n",
+      batch, points_before, lookup_ms, found, batch * rounds, insert_ms, inserted, group_ms);
 
   std::vector<LoopRecord> loops(20);
   MonodromyStateView view;

@@ -84,6 +84,28 @@ TEST_F(MpiRun, TwoRanksSolveCyclicFiveAsTheThreadedRunDoes) {
   fs::remove_all(dir);
 }
 
+// More ranks than cores: each worker gets fewer batches and they come back in another order
+// than on two ranks; the merge in start order must still give the threaded run's result.
+TEST_F(MpiRun, FourOversubscribedRanksFindTheSevenPointFourBarsOfTheThreadedRun) {
+  const std::string four_ranks = MpirunPrefix(4);
+  const fs::path dir = MakeTempDir("synth_mpi", "fourbar7x4");
+  const std::string task = std::string(SYNTH_SOURCE_DIR) + "/tasks/fourbar-seven-points.yaml";
+  const std::string common = " --seed 3 --no-certify --no-cache --quiet --out ";
+  const CommandResult threaded =
+      RunSynth("fourbar " + task + common + (dir / "threads").string() + " --threads 2");
+  ASSERT_EQ(threaded.exit_code, 0) << threaded.output;
+  const CommandResult mpi =
+      RunSynthWith(four_ranks, "fourbar " + task + " --seed 3 --no-certify --no-cache --out " +
+                                   (dir / "mpi").string() + " --threads 1 --mpi");
+  ASSERT_EQ(mpi.exit_code, 0) << mpi.output;
+  EXPECT_NE(mpi.output.find("mpi: 4 ranks"), std::string::npos) << mpi.output;
+  EXPECT_NE(Read(dir / "mpi" / "summary.json").find("\"solutions\": 486"), std::string::npos);
+  EXPECT_EQ(Read(dir / "mpi" / "solutions.csv"), Read(dir / "threads" / "solutions.csv"));
+  EXPECT_EQ(Read(dir / "mpi" / "linkages.csv"), Read(dir / "threads" / "linkages.csv"));
+  EXPECT_EQ(LoopCountsOf(dir / "mpi"), LoopCountsOf(dir / "threads"));
+  fs::remove_all(dir);
+}
+
 TEST_F(MpiRun, TwoRanksFindTheSevenPointFourBarsOfTheThreadedRunAndResume) {
   const fs::path dir = MakeTempDir("synth_mpi", "fourbar7");
   const std::string task = std::string(SYNTH_SOURCE_DIR) + "/tasks/fourbar-seven-points.yaml";
