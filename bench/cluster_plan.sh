@@ -71,17 +71,20 @@ for ranks in 2 4; do
 done
 
 echo "Derived (a loop at $points points has one path per class: $((points / 2)) paths):"
-# A pass of P paths on R ranks of T paths/s takes P/(R·T) of tracking, then rank 0 merges and
-# saves serially, P·c (c per result); the two are equal at R* = 1/(T·c): half the cluster's
-# time then goes to rank 0's serial share.
+# Rank 0 merges a pass's endpoints while it runs (in start order, as they finish), so it keeps
+# up as long as it classifies results faster than R ranks of T paths/s deliver them:
+# R* = 1/(T·c) for c per result. Beyond R*, the backlog is merged after the pass, serially.
+# Checkpoints of a large state are written during passes (at most about 5% of rank 0's time),
+# and the grouping of the end classes is the only serial step left at a loop's end.
+# On Alt and Watt I six poses 17% of a run's endpoints are new classes (1442 of 8416 paths,
+# 5754 of 33,499), which gives the run's average c.
 awk -v k="$known_ms" -v n="$new_ms" -v g="$group_ms" -v c="$checkpoint_s" -v p="$points" \
     -v r="$path_rate" 'BEGIN {
-  ckpt = 1000 * c / (p / 2 / 1000)
-  late = k + g + ckpt; early = n + g + ckpt
-  printf "   rank 0 per 1000 results: %.1f ms for known endpoints (late loops), %.1f ms for new classes;\n", late, early
-  printf "   the checkpoint at the loop end is %.1f ms of it\n", ckpt
+  average = 0.83 * k + 0.17 * n
+  printf "   rank 0 per 1000 results: %.2f ms when known (late loops), %.2f ms when new, %.2f ms on average;\n", k, n, average
+  printf "   %.2f ms of grouping after each pass; a checkpoint takes %.1f s (written during a pass)\n", g, c
   for (t = 1; t <= 16; t *= 4) {
-    printf "   ranks of %2d threads (%.0f paths/s each): rank 0 busy half the time at %.0f ranks (known), %.0f (new)\n",
-           t, t * r, 1e6 / (t * r * late), 1e6 / (t * r * early)
+    printf "   ranks of %2d threads (%.0f paths/s each): rank 0 keeps up with %.0f ranks (known), %.0f (new), %.0f (average)\n",
+           t, t * r, 1e6 / (t * r * k), 1e6 / (t * r * n), 1e6 / (t * r * average)
   }
 }'

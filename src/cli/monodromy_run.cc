@@ -277,13 +277,17 @@ class RunObserver {
   }
 
   void OnCheckpoint(const MonodromyStateView& state) {
-    // Loop ends always write (that is when solutions are added). Mid-pass saves are throttled
-    // to one every few seconds, and to at most about 5% of the run's time when a save is slow
-    // (a state of a hundred thousand solutions takes seconds to write).
+    // Mid-pass saves are throttled to one every few seconds, and to at most about 5% of the
+    // run's time when a save is slow (a state of a hundred thousand solutions takes seconds to
+    // write). Loop ends write too, except when a save takes over a second and the last one is
+    // more recent than that interval: between passes every tracker waits for the save, while
+    // during the next pass (whose first throttled save then includes this loop) they go on.
+    // What a crash can lose stays bounded by the same interval.
     const bool loop_end = state.pending_loop == 0;
     const auto now = std::chrono::steady_clock::now();
     const double interval = std::max(3.0, 20.0 * last_write_seconds_);
-    if (!loop_end && now - last_write_ < std::chrono::duration<double>(interval)) return;
+    const bool slow = last_write_seconds_ >= 1.0;
+    if ((!loop_end || slow) && now - last_write_ < std::chrono::duration<double>(interval)) return;
     if (!Save(state)) {
       failed_because_ = "stopped: the checkpoint " + checkpoint_path_ + " cannot be written";
     }

@@ -1,5 +1,6 @@
 #include "src/solver/monodromy.h"
 
+#include "src/core/check.h"
 #include "src/core/parallel_for.h"
 #include "src/core/random.h"
 #include "src/core/stopwatch.h"
@@ -454,19 +455,22 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     const int loop_index = static_cast<int>(loops_.size()) + 1;
     const auto loop_t0 = Clock::now();
     const Loop loop = MakeLoop(loop_index);
-    // The starts are the representatives of the classes known now, read in place: the set
-    // does not change until the pass is over (a copy would double the memory of a large run).
-    // A class that the previous loop's last segment reached starts from that segment's point
-    // at q1 instead.
+    // The starts are the representatives of the classes known now, read in place (a copy
+    // would double the memory of a large run): the set keeps its points at fixed addresses
+    // while this pass's endpoints are merged into it. A class that the previous loop's last
+    // segment reached starts from that segment's point at q1 instead. The trackers read only
+    // this table, never the set, which the merge below changes while they run.
     const int num_starts = solutions_->num_classes();
     const bool has_handover = handover_loop_ == loop_index;
-    auto start = [this, has_handover](int i) -> LoopStart {
+    std::vector<LoopStart> starts(static_cast<std::size_t>(num_starts));
+    for (int i = 0; i < num_starts; ++i) {
       if (has_handover && i < static_cast<int>(handover_.size()) &&
           handover_[static_cast<std::size_t>(i)].size() > 0) {
-        return {&handover_[static_cast<std::size_t>(i)], true};
+        starts[static_cast<std::size_t>(i)] = {&handover_[static_cast<std::size_t>(i)], true};
+      } else {
+        starts[static_cast<std::size_t>(i)] = {&solutions_->representative(i), false};
       }
-      return {&solutions_->representative(i), false};
-    };
+    }
 
     std::vector<PathResult> results(static_cast<std::size_t>(num_starts));
     std::vector<VectorXc> at_q2(static_cast<std::size_t>(num_starts));
@@ -512,8 +516,8 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         if (i >= num_starts) break;
         if (done[static_cast<std::size_t>(i)].load(std::memory_order_acquire)) continue;
         PathResult& r = results[static_cast<std::size_t>(i)];
-        segments.fetch_add(TrackLoop(tracker, start(i), base_, loop.q1, loop.q2, r,
-                                     at_q2[static_cast<std::size_t>(i)]));
+        segments.fetch_add(TrackLoop(tracker, starts[static_cast<std::size_t>(i)], base_, loop.q1,
+                                     loop.q2, r, at_q2[static_cast<std::size_t>(i)]));
         if (r.status != PathStatus::kSuccess) failed_so_far.fetch_add(1);
         done[static_cast<std::size_t>(i)].store(1, std::memory_order_release);
         count_completed();
@@ -528,7 +532,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       pass.base = &base_;
       pass.q1 = &loop.q1;
       pass.q2 = &loop.q2;
-      pass.start = start;
+      pass.start = [&starts](int i) { return starts[static_cast<std::size_t>(i)]; };
       pass.claim = [&](int max, int* indices) {
         int count = 0;
         while (count < max && !stop_workers.load(std::memory_order_relaxed)) {
@@ -549,6 +553,26 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       };
       pool.emplace_back([this, pass = std::move(pass)]() { remote_->TrackPass(pass); });
     }
+    // The merge classifies endpoints in start order (deterministic), and this thread does it
+    // while the pass runs, for the finished prefix of the starts, so that on a large set the
+    // lookups and insertions (tens of µs per endpoint at a million points) overlap the
+    // tracking instead of following it.
+    std::vector<int> end_class(static_cast<std::size_t>(num_starts), -1);
+    auto classify = [&](int i) {
+      const PathResult& r = results[static_cast<std::size_t>(i)];
+      if (r.status != PathStatus::kSuccess) return -1;
+      const double accuracy = AccuracyFromCondition(r.condition);
+      const int c = solutions_->FindClass(r.x, accuracy);
+      return c >= 0 ? c : solutions_->InsertClass(r.x, base_, accuracy);
+    };
+    int merged = 0;
+    auto merge_finished_prefix = [&]() {
+      while (merged < num_starts &&
+             done[static_cast<std::size_t>(merged)].load(std::memory_order_acquire)) {
+        end_class[static_cast<std::size_t>(merged)] = classify(merged);
+        ++merged;
+      }
+    };
     auto last_callback = Clock::now();
     bool aborted = false;
     while (completed.load() < num_starts) {
@@ -561,6 +585,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         stop_workers.store(true);
         aborted = true;
       }
+      if (!aborted) merge_finished_prefix();
       if (SecondsSince(last_callback) >= options_.callback_interval_seconds) {
         last_callback = Clock::now();
         if (callbacks.on_progress) {
@@ -583,6 +608,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
             }
           }
           MonodromyStateView view = View();
+          // The classes merged so far in this pass are not saved: a resumed run merges the
+          // pass's finished paths again, in start order, and finds them the same way.
+          view.num_representatives = num_starts;
           view.elapsed_seconds = elapsed();
           view.segments_tracked = segments_tracked_ + segments.load();
           view.pending_loop = loop_index;
@@ -605,6 +633,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     for (std::thread& th : pool) th.join();
     segments_tracked_ += segments.load();
     if (aborted) {
+      // Back to the set at the start of the pass: the saved pending paths are merged again
+      // when the run resumes.
+      solutions_->TruncateClasses(num_starts);
       pending_loop_ = loop_index;
       pending_.clear();
       for (int i = 0; i < num_starts; ++i) {
@@ -618,19 +649,12 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
                                   : MonodromyTermination::kTimeLimit);
     }
 
-    // Merge in start order (deterministic).
+    // The rest of the merge in start order.
     LoopRecord record;
     record.loop = loop_index;
     record.started = num_starts;
-    std::vector<int> end_class(static_cast<std::size_t>(num_starts), -1);
-    auto classify = [&](int i) {
-      const PathResult& r = results[static_cast<std::size_t>(i)];
-      if (r.status != PathStatus::kSuccess) return -1;
-      const double accuracy = AccuracyFromCondition(r.condition);
-      const int c = solutions_->FindClass(r.x, accuracy);
-      return c >= 0 ? c : solutions_->InsertClass(r.x, base_, accuracy);
-    };
-    for (int i = 0; i < num_starts; ++i) end_class[static_cast<std::size_t>(i)] = classify(i);
+    merge_finished_prefix();
+    SYNTH_CHECK(merged == num_starts, "MonodromySolver", "a finished pass has unmerged paths");
     std::int64_t extra_paths = 0;
     for (int round = 0; round < 2; ++round) {
       std::map<int, std::vector<int>> by_class;

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <algorithm>
 
 namespace synth {
@@ -138,6 +140,54 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   }
   EXPECT_EQ(resumed.points, 64);
   EXPECT_EQ(resumed.segments_tracked, full_summary.segments_tracked);
+  for (int i = 0; i < full.solutions().num_points(); ++i) {
+    EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
+  }
+}
+
+TEST(Monodromy, MergesDuringAPassAndAnInterruptMidPassResumesToTheSameRun) {
+  const PolynomialSystem system = DenseQuadraticFamily(8);
+  const StartPair pair = AffineStartPairOf(system, 3);
+  MonodromyOptions options = OptionsWith(3, 2);
+  options.callback_interval_seconds = 1e-3;
+  MonodromySolver full(system, {}, options);
+  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
+  ASSERT_EQ(full_summary.points, 256);
+
+  // Interrupt a pass of at least 64 paths once half of it is done; by then the merge has
+  // added some of its new classes (known > the pass's starts).
+  MonodromySolver first(system, {}, options);
+  std::atomic<bool> interrupt{false};
+  MonodromyState saved;
+  bool merged_mid_pass = false;
+  MonodromyCallbacks callbacks;
+  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
+  callbacks.on_progress = [&](const PassProgress& progress) {
+    if (progress.paths_total >= 64 && progress.retracks_total == 0 &&
+        progress.known > progress.paths_total) {
+      merged_mid_pass = true;
+    }
+    if (progress.paths_total >= 64 && 2 * progress.paths_done >= progress.paths_total) {
+      interrupt.store(true);
+    }
+  };
+  const MonodromySummary stopped = first.Solve(pair.p, {pair.x}, callbacks, &interrupt);
+  ASSERT_EQ(stopped.termination, MonodromyTermination::kInterrupted);
+  EXPECT_TRUE(merged_mid_pass);
+  ASSERT_GT(saved.pending_loop, 0);
+  EXPECT_FALSE(saved.pending.empty());
+  // The interrupted solver is back at the classes of the pass's start, as saved.
+  EXPECT_EQ(first.solutions().num_classes(), static_cast<int>(saved.representatives.size()));
+
+  MonodromySolver second(system, {}, options);
+  const MonodromySummary resumed = second.Resume(saved, {});
+  ASSERT_EQ(resumed.loops.size(), full_summary.loops.size());
+  for (std::size_t k = 0; k < resumed.loops.size(); ++k) {
+    EXPECT_EQ(resumed.loops[k].started, full_summary.loops[k].started) << k;
+    EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured) << k;
+    EXPECT_EQ(resumed.loops[k].known_after, full_summary.loops[k].known_after) << k;
+  }
+  ASSERT_EQ(second.solutions().num_points(), full.solutions().num_points());
   for (int i = 0; i < full.solutions().num_points(); ++i) {
     EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
   }
@@ -441,6 +491,43 @@ TEST(SolutionSet, FindsIndexedAndLoosePointsAmongManyAndNothingElse) {
       EXPECT_EQ(set.FindPoint(within, 1e-3), k);
     }
   }
+}
+
+TEST(SolutionSet, TruncatingClassesRestoresTheEarlierSetWithItsPointsInPlace) {
+  // Orbits of size 2 under x ↦ −x (both coordinates), with indexed and loose points.
+  PolynomialSystem system;
+  system.variables = {"x", "y"};
+  system.equations = {system.pool->Variable(0), system.pool->Variable(1)};
+  SymmetryMap negate;
+  negate.images = {system.pool->Neg(system.pool->Variable(0)),
+                   system.pool->Neg(system.pool->Variable(1))};
+  const std::vector<SymmetryMap> negation = {negate};
+  SolutionSet set(system, negation, 1e-8, 2);
+  RandomStream rng(9, 1);
+  const VectorXc p(0);
+  std::vector<VectorXc> points;
+  for (int k = 0; k < 300; ++k) {
+    points.push_back(rng.ComplexNormalVector(2));
+    ASSERT_EQ(set.InsertClass(points.back(), p, k % 50 == 3 ? 1e-3 : 0.0), k);
+  }
+  const VectorXc* kept = &set.representative(99);
+  set.TruncateClasses(100);
+  EXPECT_EQ(set.num_classes(), 100);
+  EXPECT_EQ(set.num_points(), 200);
+  EXPECT_EQ(set.orbit_size(), 2);
+  EXPECT_EQ(&set.representative(99), kept);
+  for (int k = 0; k < 300; ++k) {
+    const int expected = k < 100 ? k : -1;
+    EXPECT_EQ(set.FindClass(points[static_cast<std::size_t>(k)]), expected) << k;
+    EXPECT_EQ(set.FindClass(-points[static_cast<std::size_t>(k)]), expected) << k;
+  }
+  // The removed classes come back under their old indices.
+  for (int k = 100; k < 300; ++k) {
+    ASSERT_EQ(set.InsertClass(points[static_cast<std::size_t>(k)], p, k % 50 == 3 ? 1e-3 : 0.0), k);
+  }
+  EXPECT_EQ(set.num_points(), 600);
+  set.TruncateClasses(300);  // nothing to remove
+  EXPECT_EQ(set.num_classes(), 300);
 }
 
 TEST(StartPair, RefusesSystemsNotAffineInTheParameters) {

@@ -85,6 +85,35 @@ void SolutionSet::AddPoint(const VectorXc& x, int cls, double accuracy) {
   }
 }
 
+void SolutionSet::TruncateClasses(int count) {
+  if (count < 0 || count >= num_classes()) return;
+  // InsertClass appends a class's points after every earlier point, so the points of the
+  // removed classes are the last ones.
+  const int first = classes_[static_cast<std::size_t>(count)].front();
+  for (int id = num_points() - 1; id >= first; --id) {
+    const std::size_t sid = static_cast<std::size_t>(id);
+    if (accuracy_[sid] > kIndexedAccuracy) {
+      loose_.erase(std::remove(loose_.begin(), loose_.end(), id), loose_.end());
+      continue;
+    }
+    auto [begin, end] = index_.equal_range(Key(points_[sid]));
+    for (auto it = begin; it != end; ++it) {
+      if (it->second == id) {
+        index_.erase(it);
+        break;
+      }
+    }
+  }
+  points_.resize(static_cast<std::size_t>(first));
+  class_of_.resize(static_cast<std::size_t>(first));
+  accuracy_.resize(static_cast<std::size_t>(first));
+  classes_.resize(static_cast<std::size_t>(count));
+  orbit_size_ = 1;
+  for (const std::vector<int>& members : classes_) {
+    orbit_size_ = std::max(orbit_size_, static_cast<int>(members.size()));
+  }
+}
+
 int SolutionSet::num_short_classes() const {
   int count = 0;
   for (const std::vector<int>& members : classes_) {

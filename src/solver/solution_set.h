@@ -14,6 +14,7 @@
 #include "src/solver/system.h"
 #include "src/solver/tracker.h"  // AccuracyFromCondition
 
+#include <deque>
 #include <map>
 #include <vector>
 
@@ -42,6 +43,10 @@ class SolutionSet {
     return classes_[static_cast<std::size_t>(c)];
   }
   const VectorXc& representative(int c) const { return point(class_points(c).front()); }
+  // Removes the classes count, count + 1, … (the most recently inserted) and their points, so
+  // that the set is as it was when it held `count` classes (the accuracy bound of the index
+  // may stay wider, which only widens lookups). References to the remaining points stay valid.
+  void TruncateClasses(int count);
   // Size of the largest orbit (the generic orbit size).
   int orbit_size() const { return orbit_size_; }
   // Classes with fewer points than orbit_size(). A generic orbit is free, so a short class
@@ -59,7 +64,9 @@ class SolutionSet {
   VectorXc direction_;
   double direction_l1_ = 0;
   std::vector<Program> maps_;
-  std::vector<VectorXc> points_;
+  // A deque: inserting keeps every point at its address, so a monodromy pass can read its
+  // starts in place while its endpoints are merged.
+  std::deque<VectorXc> points_;
   std::vector<int> class_of_;
   std::vector<double> accuracy_;  // relative accuracy of each point (0 = the tolerance)
   double max_indexed_accuracy_ = 0.0;
