@@ -403,7 +403,10 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
   for (int t = 0; t < threads; ++t) {
     trackers.push_back(std::make_unique<Tracker>(evaluator_, options_.tracker));
   }
-  Tracker strict_tracker(evaluator_, options_.tracker.Stricter());
+  std::vector<std::unique_ptr<Tracker>> strict_trackers;
+  for (int t = 0; t < threads; ++t) {
+    strict_trackers.push_back(std::make_unique<Tracker>(evaluator_, options_.tracker.Stricter()));
+  }
 
   MonodromySummary summary;
   summary.seed = options_.seed;
@@ -671,10 +674,30 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       std::sort(colliding.begin(), colliding.end());
       if (round == 0) {
         record.jumps = static_cast<std::int64_t>(colliding.size());
-        // Serial and possibly long (late Watt I loops): progress goes on meanwhile.
+        // Each path that met another is re-tracked, the whole triangle from the
+        // representative (a handover's segment is suspect too), on every thread: a late Watt I
+        // loop has hundreds of them, which on one thread left the other cores idle for tens of
+        // seconds. The re-tracked endpoints are then classified in start order, as before.
+        const int total = static_cast<int>(colliding.size());
+        std::atomic<int> next_retrack{0};
+        std::atomic<int> retracked{0};
+        std::atomic<std::int64_t> retrack_segments{0};
+        auto retrack = [&](int t) {
+          Tracker& strict = *strict_trackers[static_cast<std::size_t>(t)];
+          for (int k = next_retrack.fetch_add(1); k < total; k = next_retrack.fetch_add(1)) {
+            const int i = colliding[static_cast<std::size_t>(k)];
+            const LoopStart from_base{&solutions_->representative(i), false};
+            retrack_segments.fetch_add(TrackLoop(strict, from_base, base_, loop.q1, loop.q2,
+                                                 results[static_cast<std::size_t>(i)],
+                                                 at_q2[static_cast<std::size_t>(i)]));
+            retracked.fetch_add(1);
+          }
+        };
+        std::vector<std::thread> retrack_pool;
+        for (int t = 0; t < std::min(threads, total); ++t) retrack_pool.emplace_back(retrack, t);
         auto last_retrack_callback = Clock::now();
-        std::int64_t retracked = 0;
-        for (int i : colliding) {
+        while (retracked.load() < total) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(2));
           if (callbacks.on_progress &&
               SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
             last_retrack_callback = Clock::now();
@@ -685,19 +708,15 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
             progress.failures = failed_so_far.load();
             progress.known = solutions_->num_classes();
             progress.seconds_in_pass = SecondsSince(loop_t0);
-            progress.retracks_done = retracked;
+            progress.retracks_done = retracked.load();
             progress.retracks_total = record.jumps;
             callbacks.on_progress(progress);
           }
-          ++retracked;
-          // The whole triangle from the representative: a handover's segment is suspect too.
-          const LoopStart from_base{&solutions_->representative(i), false};
-          segments_tracked_ +=
-              TrackLoop(strict_tracker, from_base, base_, loop.q1, loop.q2,
-                        results[static_cast<std::size_t>(i)], at_q2[static_cast<std::size_t>(i)]);
-          ++extra_paths;
-          end_class[static_cast<std::size_t>(i)] = classify(i);
         }
+        for (std::thread& th : retrack_pool) th.join();
+        segments_tracked_ += retrack_segments.load();
+        extra_paths += total;
+        for (int i : colliding) end_class[static_cast<std::size_t>(i)] = classify(i);
       } else {
         // Still colliding after re-tracking: keep the first start of each class.
         for (const auto& [cls, members] : by_class) {

@@ -193,6 +193,41 @@ TEST(Monodromy, MergesDuringAPassAndAnInterruptMidPassResumesToTheSameRun) {
   }
 }
 
+TEST(Monodromy, PathsThatMeetAreRetrackedOnEveryThreadWithTheResultOfOne) {
+  // A loose tracker (large steps, a weak corrector) lets paths jump onto each other; the
+  // re-tracking of the colliding ones, now spread over the threads, must not depend on them.
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const StartPair pair = AffineStartPairOf(system, 5);
+  auto solve = [&](int threads) {
+    MonodromyOptions options = OptionsWith(5, threads);
+    options.tracker.initial_step = 0.5;
+    options.tracker.max_step_growth = 100.0;
+    options.tracker.contraction_bound = 0.9;
+    options.tracker.max_predictor_error = 1.0;
+    options.tracker.corrector_tolerance = 1e-3;
+    MonodromySolver solver(system, {}, options);
+    const MonodromySummary summary = solver.Solve(pair.p, {pair.x}, {});
+    std::vector<VectorXc> points;
+    for (int i = 0; i < solver.solutions().num_points(); ++i) {
+      points.push_back(solver.solutions().point(i));
+    }
+    return std::make_pair(summary, points);
+  };
+  const auto [one, one_points] = solve(1);
+  const auto [three, three_points] = solve(3);
+  std::int64_t jumps = 0;
+  for (const LoopRecord& r : one.loops) jumps += r.jumps;
+  EXPECT_GT(jumps, 0);
+  ASSERT_EQ(one.loops.size(), three.loops.size());
+  for (std::size_t k = 0; k < one.loops.size(); ++k) {
+    EXPECT_EQ(one.loops[k].jumps, three.loops[k].jumps) << k;
+    EXPECT_EQ(one.loops[k].recaptured, three.loops[k].recaptured) << k;
+    EXPECT_EQ(one.loops[k].failed, three.loops[k].failed) << k;
+  }
+  EXPECT_EQ(one.segments_tracked, three.segments_tracked);
+  EXPECT_EQ(one_points, three_points);
+}
+
 TEST(Monodromy, ConsecutiveLoopsShareASegment) {
   // Loop k+1 starts where loop k's last segment began, for every class that segment reached:
   // about two segments per path instead of three. A handover point that belonged to another
