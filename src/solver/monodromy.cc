@@ -635,9 +635,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     }
     for (std::thread& th : pool) th.join();
     segments_tracked_ += segments.load();
-    if (aborted) {
-      // Back to the set at the start of the pass: the saved pending paths are merged again
-      // when the run resumes.
+    // Stops the run in this pass: back to the set at the start of the pass, with the finished
+    // paths saved as pending, which a resumed run merges again (in start order, as here).
+    auto abort_pass = [&]() {
       solutions_->TruncateClasses(num_starts);
       pending_loop_ = loop_index;
       pending_.clear();
@@ -650,7 +650,8 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       checkpoint();
       return finish(interrupted() ? MonodromyTermination::kInterrupted
                                   : MonodromyTermination::kTimeLimit);
-    }
+    };
+    if (aborted) return abort_pass();
 
     // The rest of the merge in start order.
     LoopRecord record;
@@ -678,13 +679,23 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         // representative (a handover's segment is suspect too), on every thread: a late Watt I
         // loop has hundreds of them, which on one thread left the other cores idle for tens of
         // seconds. The re-tracked endpoints are then classified in start order, as before.
+        // An interrupt or the time limit stops the re-tracking too (at eight poses it can take
+        // minutes): the pass is then saved with its original endpoints, as if stopped before.
         const int total = static_cast<int>(colliding.size());
+        std::vector<PathResult> original_results;
+        std::vector<VectorXc> original_at_q2;
+        for (int i : colliding) {
+          original_results.push_back(results[static_cast<std::size_t>(i)]);
+          original_at_q2.push_back(at_q2[static_cast<std::size_t>(i)]);
+        }
         std::atomic<int> next_retrack{0};
         std::atomic<int> retracked{0};
+        std::atomic<bool> stop_retracks{false};
         std::atomic<std::int64_t> retrack_segments{0};
         auto retrack = [&](int t) {
           Tracker& strict = *strict_trackers[static_cast<std::size_t>(t)];
-          for (int k = next_retrack.fetch_add(1); k < total; k = next_retrack.fetch_add(1)) {
+          for (int k = next_retrack.fetch_add(1); k < total && !stop_retracks.load();
+               k = next_retrack.fetch_add(1)) {
             const int i = colliding[static_cast<std::size_t>(k)];
             const LoopStart from_base{&solutions_->representative(i), false};
             retrack_segments.fetch_add(TrackLoop(strict, from_base, base_, loop.q1, loop.q2,
@@ -696,8 +707,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         std::vector<std::thread> retrack_pool;
         for (int t = 0; t < std::min(threads, total); ++t) retrack_pool.emplace_back(retrack, t);
         auto last_retrack_callback = Clock::now();
-        while (retracked.load() < total) {
+        while (retracked.load() < total && !stop_retracks.load()) {
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
+          if (interrupted() || out_of_time()) stop_retracks.store(true);
           if (callbacks.on_progress &&
               SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
             last_retrack_callback = Clock::now();
@@ -714,6 +726,14 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
           }
         }
         for (std::thread& th : retrack_pool) th.join();
+        if (stop_retracks.load()) {
+          for (std::size_t k = 0; k < colliding.size(); ++k) {
+            const std::size_t i = static_cast<std::size_t>(colliding[k]);
+            results[i] = std::move(original_results[k]);
+            at_q2[i] = std::move(original_at_q2[k]);
+          }
+          return abort_pass();
+        }
         segments_tracked_ += retrack_segments.load();
         extra_paths += total;
         for (int i : colliding) end_class[static_cast<std::size_t>(i)] = classify(i);

@@ -193,19 +193,23 @@ TEST(Monodromy, MergesDuringAPassAndAnInterruptMidPassResumesToTheSameRun) {
   }
 }
 
+// A loose tracker (large steps, a weak corrector): paths jump onto each other.
+MonodromyOptions LooseTrackerOptions(std::uint64_t seed, int threads) {
+  MonodromyOptions options = OptionsWith(seed, threads);
+  options.tracker.initial_step = 0.5;
+  options.tracker.max_step_growth = 100.0;
+  options.tracker.contraction_bound = 0.9;
+  options.tracker.max_predictor_error = 1.0;
+  options.tracker.corrector_tolerance = 1e-3;
+  return options;
+}
+
 TEST(Monodromy, PathsThatMeetAreRetrackedOnEveryThreadWithTheResultOfOne) {
-  // A loose tracker (large steps, a weak corrector) lets paths jump onto each other; the
-  // re-tracking of the colliding ones, now spread over the threads, must not depend on them.
+  // The re-tracking of the colliding paths, spread over the threads, must not depend on them.
   const PolynomialSystem system = DenseQuadraticFamily(6);
   const StartPair pair = AffineStartPairOf(system, 5);
   auto solve = [&](int threads) {
-    MonodromyOptions options = OptionsWith(5, threads);
-    options.tracker.initial_step = 0.5;
-    options.tracker.max_step_growth = 100.0;
-    options.tracker.contraction_bound = 0.9;
-    options.tracker.max_predictor_error = 1.0;
-    options.tracker.corrector_tolerance = 1e-3;
-    MonodromySolver solver(system, {}, options);
+    MonodromySolver solver(system, {}, LooseTrackerOptions(5, threads));
     const MonodromySummary summary = solver.Solve(pair.p, {pair.x}, {});
     std::vector<VectorXc> points;
     for (int i = 0; i < solver.solutions().num_points(); ++i) {
@@ -226,6 +230,43 @@ TEST(Monodromy, PathsThatMeetAreRetrackedOnEveryThreadWithTheResultOfOne) {
   }
   EXPECT_EQ(one.segments_tracked, three.segments_tracked);
   EXPECT_EQ(one_points, three_points);
+}
+
+TEST(Monodromy, AnInterruptWhilePathsThatMetAreRetrackedResumesToTheSameRun) {
+  const PolynomialSystem system = DenseQuadraticFamily(6);
+  const StartPair pair = AffineStartPairOf(system, 5);
+  MonodromyOptions options = LooseTrackerOptions(5, 2);
+  options.callback_interval_seconds = 1e-4;
+  MonodromySolver full(system, {}, options);
+  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
+
+  MonodromySolver first(system, {}, options);
+  std::atomic<bool> interrupt{false};
+  MonodromyState saved;
+  MonodromyCallbacks callbacks;
+  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
+  callbacks.on_progress = [&](const PassProgress& progress) {
+    if (progress.retracks_total > 0) interrupt.store(true);
+  };
+  const MonodromySummary stopped = first.Solve(pair.p, {pair.x}, callbacks, &interrupt);
+  ASSERT_EQ(stopped.termination, MonodromyTermination::kInterrupted);
+  ASSERT_GT(saved.pending_loop, 0);
+  // The whole pass was tracked before the re-tracking began.
+  EXPECT_EQ(saved.pending.size(), static_cast<std::size_t>(saved.representatives.size()));
+
+  MonodromySolver second(system, {}, options);
+  const MonodromySummary resumed = second.Resume(saved, {});
+  ASSERT_EQ(resumed.loops.size(), full_summary.loops.size());
+  for (std::size_t k = 0; k < resumed.loops.size(); ++k) {
+    EXPECT_EQ(resumed.loops[k].jumps, full_summary.loops[k].jumps) << k;
+    EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured) << k;
+    EXPECT_EQ(resumed.loops[k].failed, full_summary.loops[k].failed) << k;
+  }
+  EXPECT_EQ(resumed.segments_tracked, full_summary.segments_tracked);
+  ASSERT_EQ(second.solutions().num_points(), full.solutions().num_points());
+  for (int i = 0; i < full.solutions().num_points(); ++i) {
+    EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
+  }
 }
 
 TEST(Monodromy, ConsecutiveLoopsShareASegment) {
