@@ -116,6 +116,24 @@ MonodromyOptions OptionsWith(std::uint64_t seed, int threads) {
   return options;
 }
 
+// Two runs that must be one: the same loops, segments and points in the same order.
+void ExpectSameRun(const MonodromySummary& a, const SolutionSet& a_set, const MonodromySummary& b,
+                   const SolutionSet& b_set) {
+  ASSERT_EQ(a.loops.size(), b.loops.size());
+  for (std::size_t k = 0; k < a.loops.size(); ++k) {
+    EXPECT_EQ(a.loops[k].started, b.loops[k].started) << k;
+    EXPECT_EQ(a.loops[k].recaptured, b.loops[k].recaptured) << k;
+    EXPECT_EQ(a.loops[k].known_after, b.loops[k].known_after) << k;
+    EXPECT_EQ(a.loops[k].jumps, b.loops[k].jumps) << k;
+    EXPECT_EQ(a.loops[k].failed, b.loops[k].failed) << k;
+  }
+  EXPECT_EQ(a.segments_tracked, b.segments_tracked);
+  ASSERT_EQ(a_set.num_points(), b_set.num_points());
+  for (int i = 0; i < a_set.num_points(); ++i) {
+    EXPECT_EQ(a_set.point(i), b_set.point(i)) << "point " << i;
+  }
+}
+
 TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   const PolynomialSystem system = DenseQuadraticFamily(6);
   const StartPair pair = AffineStartPairOf(system, 7);
@@ -181,16 +199,7 @@ TEST(Monodromy, MergesDuringAPassAndAnInterruptMidPassResumesToTheSameRun) {
 
   MonodromySolver second(system, {}, options);
   const MonodromySummary resumed = second.Resume(saved, {});
-  ASSERT_EQ(resumed.loops.size(), full_summary.loops.size());
-  for (std::size_t k = 0; k < resumed.loops.size(); ++k) {
-    EXPECT_EQ(resumed.loops[k].started, full_summary.loops[k].started) << k;
-    EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured) << k;
-    EXPECT_EQ(resumed.loops[k].known_after, full_summary.loops[k].known_after) << k;
-  }
-  ASSERT_EQ(second.solutions().num_points(), full.solutions().num_points());
-  for (int i = 0; i < full.solutions().num_points(); ++i) {
-    EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
-  }
+  ExpectSameRun(resumed, second.solutions(), full_summary, full.solutions());
 }
 
 // A loose tracker (large steps, a weak corrector): paths jump onto each other.
@@ -208,28 +217,14 @@ TEST(Monodromy, PathsThatMeetAreRetrackedOnEveryThreadWithTheResultOfOne) {
   // The re-tracking of the colliding paths, spread over the threads, must not depend on them.
   const PolynomialSystem system = DenseQuadraticFamily(6);
   const StartPair pair = AffineStartPairOf(system, 5);
-  auto solve = [&](int threads) {
-    MonodromySolver solver(system, {}, LooseTrackerOptions(5, threads));
-    const MonodromySummary summary = solver.Solve(pair.p, {pair.x}, {});
-    std::vector<VectorXc> points;
-    for (int i = 0; i < solver.solutions().num_points(); ++i) {
-      points.push_back(solver.solutions().point(i));
-    }
-    return std::make_pair(summary, points);
-  };
-  const auto [one, one_points] = solve(1);
-  const auto [three, three_points] = solve(3);
+  MonodromySolver one(system, {}, LooseTrackerOptions(5, 1));
+  const MonodromySummary one_summary = one.Solve(pair.p, {pair.x}, {});
+  MonodromySolver three(system, {}, LooseTrackerOptions(5, 3));
+  const MonodromySummary three_summary = three.Solve(pair.p, {pair.x}, {});
   std::int64_t jumps = 0;
-  for (const LoopRecord& r : one.loops) jumps += r.jumps;
+  for (const LoopRecord& r : one_summary.loops) jumps += r.jumps;
   EXPECT_GT(jumps, 0);
-  ASSERT_EQ(one.loops.size(), three.loops.size());
-  for (std::size_t k = 0; k < one.loops.size(); ++k) {
-    EXPECT_EQ(one.loops[k].jumps, three.loops[k].jumps) << k;
-    EXPECT_EQ(one.loops[k].recaptured, three.loops[k].recaptured) << k;
-    EXPECT_EQ(one.loops[k].failed, three.loops[k].failed) << k;
-  }
-  EXPECT_EQ(one.segments_tracked, three.segments_tracked);
-  EXPECT_EQ(one_points, three_points);
+  ExpectSameRun(one_summary, one.solutions(), three_summary, three.solutions());
 }
 
 TEST(Monodromy, AnInterruptWhilePathsThatMetAreRetrackedResumesToTheSameRun) {
@@ -256,17 +251,7 @@ TEST(Monodromy, AnInterruptWhilePathsThatMetAreRetrackedResumesToTheSameRun) {
 
   MonodromySolver second(system, {}, options);
   const MonodromySummary resumed = second.Resume(saved, {});
-  ASSERT_EQ(resumed.loops.size(), full_summary.loops.size());
-  for (std::size_t k = 0; k < resumed.loops.size(); ++k) {
-    EXPECT_EQ(resumed.loops[k].jumps, full_summary.loops[k].jumps) << k;
-    EXPECT_EQ(resumed.loops[k].recaptured, full_summary.loops[k].recaptured) << k;
-    EXPECT_EQ(resumed.loops[k].failed, full_summary.loops[k].failed) << k;
-  }
-  EXPECT_EQ(resumed.segments_tracked, full_summary.segments_tracked);
-  ASSERT_EQ(second.solutions().num_points(), full.solutions().num_points());
-  for (int i = 0; i < full.solutions().num_points(); ++i) {
-    EXPECT_EQ(second.solutions().point(i), full.solutions().point(i)) << "point " << i;
-  }
+  ExpectSameRun(resumed, second.solutions(), full_summary, full.solutions());
 }
 
 TEST(Monodromy, ConsecutiveLoopsShareASegment) {
