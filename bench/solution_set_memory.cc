@@ -17,6 +17,7 @@
 
 #include <unistd.h>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -63,10 +64,23 @@ int main(int argc, char** argv) {
   SolutionSet set(problem.system, problem.symmetries, 1e-8, 1);
   const long long rss0 = StatusBytes("VmRSS");
   const auto t0 = std::chrono::steady_clock::now();
+  // Points of log-uniform scale from 1 to 1e4, as the Watt I solutions (some have pivots far
+  // away, most do not), and accuracies as the solver gives them: 1% known to only 1e-7 to 1e-6
+  // relative, 0.5% to 1e-5 (condition estimates near 1e9 and 1e11). The lookups must depend on
+  // neither.
+  auto random_point = [&rng, n](VectorXc& x) {
+    const double scale = std::pow(10.0, 4 * rng.Uniform());
+    for (int i = 0; i < n; ++i) x[i] = scale * rng.ComplexNormal();
+  };
+  auto random_accuracy = [&rng]() {
+    const double u = rng.Uniform();
+    if (u < 0.01) return std::pow(10.0, -7 + rng.Uniform());
+    return u < 0.015 ? 1e-5 : 0.0;
+  };
   VectorXc x(n);
   while (set.num_points() < points) {
-    for (int i = 0; i < n; ++i) x[i] = rng.ComplexNormal();
-    set.InsertClass(x, p);
+    random_point(x);
+    set.InsertClass(x, p, random_accuracy());
   }
   const double insert_seconds = Seconds(t0);
   const long long rss1 = StatusBytes("VmRSS");
@@ -89,7 +103,7 @@ int main(int argc, char** argv) {
     VectorXc y = set.point(i);
     for (int j = 0; j < n; ++j) y[j] += 1e-11 * std::abs(y[j]) * rng.ComplexNormal();
     known_points.push_back(y);
-    for (int j = 0; j < n; ++j) x[j] = rng.ComplexNormal();
+    random_point(x);
     new_points.push_back(x);
   }
   auto t_lookup = std::chrono::steady_clock::now();

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -569,11 +570,15 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
       return c >= 0 ? c : solutions_->InsertClass(r.x, base_, accuracy);
     };
     int merged = 0;
-    auto merge_finished_prefix = [&]() {
+    // At most about max_seconds at a time, so that the waiting loop still checks the interrupt,
+    // the time limit and the progress callbacks on time.
+    auto merge_finished_prefix = [&](double max_seconds) {
+      const auto t0 = Clock::now();
       while (merged < num_starts &&
              done[static_cast<std::size_t>(merged)].load(std::memory_order_acquire)) {
         end_class[static_cast<std::size_t>(merged)] = classify(merged);
         ++merged;
+        if (merged % 16 == 0 && SecondsSince(t0) >= max_seconds) return;
       }
     };
     auto last_callback = Clock::now();
@@ -588,7 +593,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         stop_workers.store(true);
         aborted = true;
       }
-      if (!aborted) merge_finished_prefix();
+      if (!aborted) merge_finished_prefix(0.05);
       if (SecondsSince(last_callback) >= options_.callback_interval_seconds) {
         last_callback = Clock::now();
         if (callbacks.on_progress) {
@@ -657,7 +662,7 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
     LoopRecord record;
     record.loop = loop_index;
     record.started = num_starts;
-    merge_finished_prefix();
+    merge_finished_prefix(std::numeric_limits<double>::infinity());
     SYNTH_CHECK(merged == num_starts, "MonodromySolver", "a finished pass has unmerged paths");
     std::int64_t extra_paths = 0;
     for (int round = 0; round < 2; ++round) {

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 
 #include <algorithm>
 
@@ -550,6 +551,37 @@ TEST(SolutionSet, FindsIndexedAndLoosePointsAmongManyAndNothingElse) {
       within[0] += Complex(0.5e-3 * scale, 0.0);
       EXPECT_EQ(set.FindPoint(within), k);
       EXPECT_EQ(set.FindPoint(within, 1e-3), k);
+    }
+  }
+}
+
+TEST(SolutionSet, FindsPointsOfEveryScaleWithinTheirToleranceAndNoOthers) {
+  // Scales from 1 to 1e6 in one set (the keys are divided by the scale, and the window must
+  // still cover the tolerance of each pair), 1% of the points known only to 1e-4.
+  PolynomialSystem system;
+  system.variables = {"x", "y", "z", "w"};
+  for (int i = 0; i < 4; ++i) system.equations.push_back(system.pool->Variable(i));
+  SolutionSet set(system, {}, 1e-8, 4);
+  RandomStream rng(10, 1);
+  const VectorXc p(0);
+  std::vector<VectorXc> points;
+  std::vector<double> accuracies;
+  for (int k = 0; k < 3000; ++k) {
+    points.push_back(std::pow(10.0, 6 * rng.Uniform()) * rng.ComplexNormalVector(4));
+    accuracies.push_back(k % 100 == 1 ? 1e-4 : 0.0);
+    ASSERT_EQ(set.InsertClass(points.back(), p, accuracies.back()), k);
+  }
+  for (int k = 0; k < 3000; ++k) {
+    const VectorXc& x = points[static_cast<std::size_t>(k)];
+    const double radius = std::max(1e-8, accuracies[static_cast<std::size_t>(k)]) *
+                          std::max(1.0, x.cwiseAbs().maxCoeff());
+    for (int i = 0; i < 4; ++i) {
+      VectorXc near = x;
+      near[i] += Complex(0.0, 0.9 * radius);
+      EXPECT_EQ(set.FindPoint(near), k) << k << " " << i;
+      VectorXc off = x;
+      off[i] += Complex(1.1 * radius, 0.0);
+      EXPECT_EQ(set.FindPoint(off), -1) << k << " " << i;
     }
   }
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <numbers>
 
 namespace synth {
 
@@ -25,23 +26,32 @@ SolutionSet::SolutionSet(const PolynomialSystem& system, const std::vector<Symme
 }
 
 double SolutionSet::Key(const VectorXc& x) const {
-  // Re(Σ c_i x_i) with c of independent real/imaginary parts: |Key(x) − Key(y)| is at most
-  // Σ (|Re c_i| + |Im c_i|)·‖x − y‖∞.
+  // Re(Σ c_i x_i) / s(x), with c of independent real and imaginary parts, l1 = Σ (|Re c_i| +
+  // |Im c_i|) and s(x) = max(1, max_i max(|Re x_i|, |Im x_i|)), which is within √2 of the
+  // max(1, ‖x‖∞) of the equality test. Two points equal within r·max(1, ‖x‖∞) have keys within
+  // 2·√2·l1·r: |Re Σ c_i (x_i − y_i)| ≤ l1·‖x − y‖∞, |s(x) − s(y)| ≤ ‖x − y‖∞ and
+  // |Re Σ c_i y_i| ≤ l1·s(y). Dividing by the scale keeps the key window relative: without it,
+  // a lookup of a point with coordinates of 1e5 scanned a window 1e5 times wider, which in the
+  // eight-pose Watt I system covered much of the index.
   double key = 0;
+  double scale = 1.0;
   for (int i = 0; i < n_; ++i) {
     key += direction_[i].real() * x[i].real() - direction_[i].imag() * x[i].imag();
+    scale = std::max({scale, std::abs(x[i].real()), std::abs(x[i].imag())});
   }
-  return key;
+  return key / scale;
 }
 
 namespace {
 
-// Points known only to worse than this (condition estimates above about 5e8) are compared one
-// by one instead of through the index: the key range of every lookup must cover the loosest
-// indexed point, and one point known to 1e-4 would make each lookup scan a large part of the
-// index (it stalled a pass of the seven-pose Watt I run for minutes). They are few: 11 of the
-// first 198,612 seven-pose Watt I solutions found.
+// Points known only to worse than this (condition estimates above about 5e8) are kept in an
+// index of their own: the key range of every lookup must cover the loosest point of the index
+// it searches, and one point known to 1e-4 in the main index would make each lookup scan a
+// hundred times more of it (it stalled a pass of the seven-pose Watt I run for minutes).
 constexpr double kIndexedAccuracy = 1e-6;
+
+// Slack of the key window for the rounding of the keys themselves.
+constexpr double kKeyWindowSlack = 1.01;
 
 }  // namespace
 
@@ -52,18 +62,21 @@ int SolutionSet::FindPoint(const VectorXc& x, double accuracy) const {
     const double radius = std::max(own, accuracy_[static_cast<std::size_t>(id)]) * scale;
     return (x - points_[static_cast<std::size_t>(id)]).cwiseAbs().maxCoeff() <= radius;
   };
-  // The key range covers the loosest indexed point; each candidate is then tested with the
-  // radius of its own pair.
-  const double key_radius = std::max(own, max_indexed_accuracy_) * scale * direction_l1_;
+  // The key range covers the loosest point of each index; each candidate is then tested with
+  // the radius of its own pair.
   const double key = Key(x);
-  for (auto it = index_.lower_bound(key - key_radius);
-       it != index_.end() && it->first <= key + key_radius; ++it) {
-    if (same(it->second)) return it->second;
-  }
-  for (const int id : loose_) {
-    if (same(id)) return id;
-  }
-  return -1;
+  auto search = [&](const std::multimap<double, int>& index, double loosest) {
+    const double key_radius =
+        kKeyWindowSlack * 2.0 * std::numbers::sqrt2 * direction_l1_ * std::max(own, loosest) +
+        1e-300;
+    for (auto it = index.lower_bound(key - key_radius);
+         it != index.end() && it->first <= key + key_radius; ++it) {
+      if (same(it->second)) return it->second;
+    }
+    return -1;
+  };
+  const int indexed = search(index_, max_indexed_accuracy_);
+  return indexed >= 0 ? indexed : search(loose_index_, max_loose_accuracy_);
 }
 
 int SolutionSet::FindClass(const VectorXc& x, double accuracy) const {
@@ -78,7 +91,8 @@ void SolutionSet::AddPoint(const VectorXc& x, int cls, double accuracy) {
   accuracy_.push_back(accuracy);
   classes_[static_cast<std::size_t>(cls)].push_back(id);
   if (accuracy > kIndexedAccuracy) {
-    loose_.push_back(id);
+    max_loose_accuracy_ = std::max(max_loose_accuracy_, accuracy);
+    loose_index_.emplace(Key(x), id);
   } else {
     max_indexed_accuracy_ = std::max(max_indexed_accuracy_, accuracy);
     index_.emplace(Key(x), id);
@@ -92,14 +106,11 @@ void SolutionSet::TruncateClasses(int count) {
   const int first = classes_[static_cast<std::size_t>(count)].front();
   for (int id = num_points() - 1; id >= first; --id) {
     const std::size_t sid = static_cast<std::size_t>(id);
-    if (accuracy_[sid] > kIndexedAccuracy) {
-      loose_.erase(std::remove(loose_.begin(), loose_.end(), id), loose_.end());
-      continue;
-    }
-    auto [begin, end] = index_.equal_range(Key(points_[sid]));
+    std::multimap<double, int>& index = accuracy_[sid] > kIndexedAccuracy ? loose_index_ : index_;
+    auto [begin, end] = index.equal_range(Key(points_[sid]));
     for (auto it = begin; it != end; ++it) {
       if (it->second == id) {
-        index_.erase(it);
+        index.erase(it);
         break;
       }
     }

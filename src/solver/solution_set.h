@@ -1,8 +1,8 @@
 // Solutions of F(x; p*) = 0 found so far, grouped into classes (orbits under the declared
 // group actions). Lookups use a spatial index: points are keyed by a random real projection
-// and kept in an ordered map, so finding whether a point is known costs O(log N) plus the few
-// candidates whose key lies within the search radius, plus the few points too inaccurately
-// known for the index (never O(N) comparisons).
+// divided by the point's scale max(1, ‖x‖∞), and kept in an ordered map (points known to worse
+// than 1e-6 in a second one), so finding whether a point is known costs O(log N) plus the few
+// candidates whose key lies within the search radius (never O(N) comparisons).
 // Two points are the same when ‖x − y‖∞ ≤ r·max(1, ‖x‖∞) with r the largest of the tolerance
 // and the relative accuracies of the two points. An ill-conditioned solution (condition κ) is
 // only known to about κ·ε relative, so two computations of it may differ by more than the
@@ -70,7 +70,9 @@ class SolutionSet {
   std::vector<int> class_of_;
   std::vector<double> accuracy_;  // relative accuracy of each point (0 = the tolerance)
   double max_indexed_accuracy_ = 0.0;
-  std::vector<int> loose_;  // points less accurate than the index admits (solution_set.cc)
+  // Points less accurate than the main index admits (solution_set.cc), by the same key.
+  std::multimap<double, int> loose_index_;
+  double max_loose_accuracy_ = 0.0;
   std::vector<std::vector<int>> classes_;
   std::multimap<double, int> index_;
   int orbit_size_ = 1;
