@@ -636,6 +636,11 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
           callbacks.on_checkpoint(view);
         }
       }
+      // Again after the callbacks, which may be what raised the interrupt.
+      if (!aborted && (interrupted() || out_of_time())) {
+        stop_workers.store(true);
+        aborted = true;
+      }
       if (aborted) break;
     }
     for (std::thread& th : pool) th.join();
@@ -712,9 +717,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         std::vector<std::thread> retrack_pool;
         for (int t = 0; t < std::min(threads, total); ++t) retrack_pool.emplace_back(retrack, t);
         auto last_retrack_callback = Clock::now();
-        while (retracked.load() < total && !stop_retracks.load()) {
+        // At least one round, so that a callback sees the re-tracking however short it is.
+        do {
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
-          if (interrupted() || out_of_time()) stop_retracks.store(true);
           if (callbacks.on_progress &&
               SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
             last_retrack_callback = Clock::now();
@@ -729,7 +734,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
             progress.retracks_total = record.jumps;
             callbacks.on_progress(progress);
           }
-        }
+          // After the callback, which may be what raised the interrupt.
+          if (interrupted() || out_of_time()) stop_retracks.store(true);
+        } while (retracked.load() < total && !stop_retracks.load());
         for (std::thread& th : retrack_pool) th.join();
         if (stop_retracks.load()) {
           for (std::size_t k = 0; k < colliding.size(); ++k) {

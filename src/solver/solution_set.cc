@@ -44,11 +44,16 @@ double SolutionSet::Key(const VectorXc& x) const {
 
 namespace {
 
-// Points known only to worse than this (condition estimates above about 5e8) are kept in an
-// index of their own: the key range of every lookup must cover the loosest point of the index
-// it searches, and one point known to 1e-4 in the main index would make each lookup scan a
-// hundred times more of it (it stalled a pass of the seven-pose Watt I run for minutes).
-constexpr double kIndexedAccuracy = 1e-6;
+// Points are indexed by accuracy level: level 0 holds those known to the tolerance, level k
+// those known to within 10^k times it. The key window of a lookup in a level must cover the
+// loosest point of that level, so one index for all would make every lookup as wide as the
+// loosest point allows: with 1% of 1.7 million points known to 1e-6, a hundred candidates per
+// lookup (and a point known to 1e-4 stalled a pass of the seven-pose Watt I run for minutes).
+int AccuracyLevel(double accuracy, double tolerance, int levels) {
+  int level = 0;
+  for (double bound = tolerance; accuracy > bound && level + 1 < levels; bound *= 10) ++level;
+  return level;
+}
 
 // Slack of the key window for the rounding of the keys themselves.
 constexpr double kKeyWindowSlack = 1.01;
@@ -75,8 +80,12 @@ int SolutionSet::FindPoint(const VectorXc& x, double accuracy) const {
     }
     return -1;
   };
-  const int indexed = search(index_, max_indexed_accuracy_);
-  return indexed >= 0 ? indexed : search(loose_index_, max_loose_accuracy_);
+  for (const IndexLevel& level : levels_) {
+    if (level.index.empty()) continue;
+    const int found = search(level.index, level.max_accuracy);
+    if (found >= 0) return found;
+  }
+  return -1;
 }
 
 int SolutionSet::FindClass(const VectorXc& x, double accuracy) const {
@@ -90,13 +99,10 @@ void SolutionSet::AddPoint(const VectorXc& x, int cls, double accuracy) {
   class_of_.push_back(cls);
   accuracy_.push_back(accuracy);
   classes_[static_cast<std::size_t>(cls)].push_back(id);
-  if (accuracy > kIndexedAccuracy) {
-    max_loose_accuracy_ = std::max(max_loose_accuracy_, accuracy);
-    loose_index_.emplace(Key(x), id);
-  } else {
-    max_indexed_accuracy_ = std::max(max_indexed_accuracy_, accuracy);
-    index_.emplace(Key(x), id);
-  }
+  IndexLevel& level =
+      levels_[static_cast<std::size_t>(AccuracyLevel(accuracy, tolerance_, kIndexLevels))];
+  level.max_accuracy = std::max(level.max_accuracy, accuracy);
+  level.index.emplace(Key(x), id);
 }
 
 void SolutionSet::TruncateClasses(int count) {
@@ -106,7 +112,9 @@ void SolutionSet::TruncateClasses(int count) {
   const int first = classes_[static_cast<std::size_t>(count)].front();
   for (int id = num_points() - 1; id >= first; --id) {
     const std::size_t sid = static_cast<std::size_t>(id);
-    std::multimap<double, int>& index = accuracy_[sid] > kIndexedAccuracy ? loose_index_ : index_;
+    std::multimap<double, int>& index =
+        levels_[static_cast<std::size_t>(AccuracyLevel(accuracy_[sid], tolerance_, kIndexLevels))]
+            .index;
     auto [begin, end] = index.equal_range(Key(points_[sid]));
     for (auto it = begin; it != end; ++it) {
       if (it->second == id) {

@@ -1,7 +1,7 @@
 // Solutions of F(x; p*) = 0 found so far, grouped into classes (orbits under the declared
 // group actions). Lookups use a spatial index: points are keyed by a random real projection
-// divided by the point's scale max(1, ‖x‖∞), and kept in an ordered map (points known to worse
-// than 1e-6 in a second one), so finding whether a point is known costs O(log N) plus the few
+// divided by the point's scale max(1, ‖x‖∞), and kept in ordered maps, one per decade of
+// accuracy, so finding whether a point is known costs O(log N) plus the few
 // candidates whose key lies within the search radius (never O(N) comparisons).
 // Two points are the same when ‖x − y‖∞ ≤ r·max(1, ‖x‖∞) with r the largest of the tolerance
 // and the relative accuracies of the two points. An ill-conditioned solution (condition κ) is
@@ -69,12 +69,15 @@ class SolutionSet {
   std::deque<VectorXc> points_;
   std::vector<int> class_of_;
   std::vector<double> accuracy_;  // relative accuracy of each point (0 = the tolerance)
-  double max_indexed_accuracy_ = 0.0;
-  // Points less accurate than the main index admits (solution_set.cc), by the same key.
-  std::multimap<double, int> loose_index_;
-  double max_loose_accuracy_ = 0.0;
+  // The spatial index, one ordered map per accuracy level (solution_set.cc): level k holds
+  // the points known to within 10^k times the tolerance (the last level, all looser ones).
+  struct IndexLevel {
+    std::multimap<double, int> index;
+    double max_accuracy = 0.0;
+  };
+  static constexpr int kIndexLevels = 10;
+  std::vector<IndexLevel> levels_ = std::vector<IndexLevel>(kIndexLevels);
   std::vector<std::vector<int>> classes_;
-  std::multimap<double, int> index_;
   int orbit_size_ = 1;
 };
 
