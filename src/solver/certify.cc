@@ -92,11 +92,6 @@ struct CertifyWorkspace {
         dd_pivots(static_cast<std::size_t>(n)) {
     evaluator.InitializeJacobianRegisters<ComplexInterval>(registers);
     evaluator.InitializeJacobianRegisters<ComplexBall>(ball_registers);
-    // Structural nonzeros of each column of J, so that Y·J(X) costs n·nnz(J), not n³.
-    column_rows.resize(static_cast<std::size_t>(n));
-    for (int position : evaluator.jacobian_positions()) {
-      column_rows[static_cast<std::size_t>(position / n)].push_back(position % n);
-    }
   }
 
   int n;
@@ -108,10 +103,9 @@ struct CertifyWorkspace {
   DenseLuSolver lu;
   VectorXc unit;
   std::vector<ComplexInterval> registers;
-  std::vector<std::vector<int>> column_rows;       // rows j with ∂F_j/∂x_k ≢ 0, per k
-  std::vector<ComplexInterval> point;              // x̃ as point intervals
-  std::vector<ComplexInterval> box;                // X, rounded outward
-  SparsePattern pattern;                           // structural nonzeros of J
+  std::vector<ComplexInterval> point;  // x̃ as point intervals
+  std::vector<ComplexInterval> box;    // X, rounded outward
+  SparsePattern pattern;               // structural nonzeros of J: Y·J(X) costs n·nnz(J), not n³
   IdentityMinusProductWorkspace product;           // scratch of BoundIdentityMinusProduct
   std::vector<double> mag_re, mag_im;              // bounds of |Re|, |Im| of I − Y·J(X)
   std::vector<double> offset_re, offset_im;        // bounds of |Re|, |Im| of X − x̃
@@ -429,7 +423,8 @@ bool CertifyInDoubleDouble(const Evaluator& evaluator, const VectorXc& x_input, 
       for (int k = 0; k < n; ++k) {
         const std::size_t sk = static_cast<std::size_t>(k);
         ComplexBall entry(i == k ? 1.0 : 0.0);
-        for (int j : ws.column_rows[sk]) {
+        for (int e = ws.pattern.column_start[sk]; e < ws.pattern.column_start[sk + 1]; ++e) {
+          const int j = ws.pattern.rows[static_cast<std::size_t>(e)];
           entry -= inverse(i, j) *
                    ws.ball_jacobian[static_cast<std::size_t>(j) + sk * static_cast<std::size_t>(n)];
         }

@@ -581,6 +581,20 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         if (merged % 16 == 0 && SecondsSince(t0) >= max_seconds) return;
       }
     };
+    auto report_progress = [&](std::int64_t paths_done, std::int64_t retracks_done,
+                               std::int64_t retracks_total) {
+      if (!callbacks.on_progress) return;
+      PassProgress progress;
+      progress.loop = loop_index;
+      progress.paths_done = paths_done;
+      progress.paths_total = num_starts;
+      progress.failures = failed_so_far.load();
+      progress.known = solutions_->num_classes();
+      progress.seconds_in_pass = SecondsSince(loop_t0);
+      progress.retracks_done = retracks_done;
+      progress.retracks_total = retracks_total;
+      callbacks.on_progress(progress);
+    };
     auto last_callback = Clock::now();
     bool aborted = false;
     while (completed.load() < num_starts) {
@@ -589,24 +603,11 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         pass_done.wait_for(lock, std::chrono::milliseconds(20),
                            [&]() { return completed.load() >= num_starts; });
       }
-      if (!aborted && (interrupted() || out_of_time())) {
-        stop_workers.store(true);
-        aborted = true;
-      }
-      if (!aborted) merge_finished_prefix(0.05);
+      merge_finished_prefix(0.05);
       if (SecondsSince(last_callback) >= options_.callback_interval_seconds) {
         last_callback = Clock::now();
-        if (callbacks.on_progress) {
-          PassProgress progress;
-          progress.loop = loop_index;
-          progress.paths_done = completed.load();
-          progress.paths_total = num_starts;
-          progress.failures = failed_so_far.load();
-          progress.known = solutions_->num_classes();
-          progress.seconds_in_pass = SecondsSince(loop_t0);
-          callbacks.on_progress(progress);
-        }
-        if (callbacks.on_checkpoint && !aborted) {
+        report_progress(completed.load(), 0, 0);
+        if (callbacks.on_checkpoint) {
           // Completed paths of this pass are saved so that a resumed run repeats none of them;
           // they are read in place from `results` (only their indices are collected).
           std::vector<int> finished;
@@ -636,12 +637,13 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
           callbacks.on_checkpoint(view);
         }
       }
-      // Again after the callbacks, which may be what raised the interrupt.
-      if (!aborted && (interrupted() || out_of_time())) {
+      // After the callbacks, which may be what raised the interrupt. Classes merged meanwhile
+      // are undone by abort_pass.
+      if (interrupted() || out_of_time()) {
         stop_workers.store(true);
         aborted = true;
+        break;
       }
-      if (aborted) break;
     }
     for (std::thread& th : pool) th.join();
     segments_tracked_ += segments.load();
@@ -720,19 +722,9 @@ MonodromySummary MonodromySolver::Run(const MonodromyCallbacks& callbacks,
         // At least one round, so that a callback sees the re-tracking however short it is.
         do {
           std::this_thread::sleep_for(std::chrono::milliseconds(2));
-          if (callbacks.on_progress &&
-              SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
+          if (SecondsSince(last_retrack_callback) >= options_.callback_interval_seconds) {
             last_retrack_callback = Clock::now();
-            PassProgress progress;
-            progress.loop = loop_index;
-            progress.paths_done = num_starts;
-            progress.paths_total = num_starts;
-            progress.failures = failed_so_far.load();
-            progress.known = solutions_->num_classes();
-            progress.seconds_in_pass = SecondsSince(loop_t0);
-            progress.retracks_done = retracked.load();
-            progress.retracks_total = record.jumps;
-            callbacks.on_progress(progress);
+            report_progress(num_starts, retracked.load(), record.jumps);
           }
           // After the callback, which may be what raised the interrupt.
           if (interrupted() || out_of_time()) stop_retracks.store(true);

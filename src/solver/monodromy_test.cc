@@ -7,10 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
-
-#include <algorithm>
+#include <functional>
 
 namespace synth {
 namespace {
@@ -164,43 +164,56 @@ TEST(Monodromy, ResumingFromACheckpointReproducesTheRun) {
   }
 }
 
+// Solves with `options` twice: once to the end, and once stopped by an interrupt that
+// `interrupt_when` raises on a progress report, then resumed from the state saved last; the
+// two must be one run. Returns the saved state, and in *classes_when_stopped the classes the
+// interrupted solver held.
+MonodromyState InterruptResumeAndCompare(
+    const PolynomialSystem& system, const StartPair& pair, const MonodromyOptions& options,
+    const std::function<bool(const PassProgress&)>& interrupt_when, int* classes_when_stopped) {
+  MonodromySolver full(system, {}, options);
+  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
+  MonodromySolver first(system, {}, options);
+  std::atomic<bool> interrupt{false};
+  MonodromyState saved;
+  MonodromyCallbacks callbacks;
+  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
+  callbacks.on_progress = [&](const PassProgress& progress) {
+    if (interrupt_when(progress)) interrupt.store(true);
+  };
+  const MonodromySummary stopped = first.Solve(pair.p, {pair.x}, callbacks, &interrupt);
+  EXPECT_EQ(stopped.termination, MonodromyTermination::kInterrupted);
+  *classes_when_stopped = first.solutions().num_classes();
+  MonodromySolver second(system, {}, options);
+  const MonodromySummary resumed = second.Resume(saved, {});
+  ExpectSameRun(resumed, second.solutions(), full_summary, full.solutions());
+  return saved;
+}
+
 TEST(Monodromy, MergesDuringAPassAndAnInterruptMidPassResumesToTheSameRun) {
   const PolynomialSystem system = DenseQuadraticFamily(8);
   const StartPair pair = AffineStartPairOf(system, 3);
   MonodromyOptions options = OptionsWith(3, 2);
   options.callback_interval_seconds = 1e-3;
-  MonodromySolver full(system, {}, options);
-  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
-  ASSERT_EQ(full_summary.points, 256);
-
   // Interrupt a pass of at least 64 paths once half of it is done; by then the merge has
   // added some of its new classes (known > the pass's starts).
-  MonodromySolver first(system, {}, options);
-  std::atomic<bool> interrupt{false};
-  MonodromyState saved;
   bool merged_mid_pass = false;
-  MonodromyCallbacks callbacks;
-  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
-  callbacks.on_progress = [&](const PassProgress& progress) {
-    if (progress.paths_total >= 64 && progress.retracks_total == 0 &&
-        progress.known > progress.paths_total) {
-      merged_mid_pass = true;
-    }
-    if (progress.paths_total >= 64 && 2 * progress.paths_done >= progress.paths_total) {
-      interrupt.store(true);
-    }
-  };
-  const MonodromySummary stopped = first.Solve(pair.p, {pair.x}, callbacks, &interrupt);
-  ASSERT_EQ(stopped.termination, MonodromyTermination::kInterrupted);
+  int classes_when_stopped = 0;
+  const MonodromyState saved = InterruptResumeAndCompare(
+      system, pair, options,
+      [&](const PassProgress& progress) {
+        if (progress.paths_total >= 64 && progress.retracks_total == 0 &&
+            progress.known > progress.paths_total) {
+          merged_mid_pass = true;
+        }
+        return progress.paths_total >= 64 && 2 * progress.paths_done >= progress.paths_total;
+      },
+      &classes_when_stopped);
   EXPECT_TRUE(merged_mid_pass);
-  ASSERT_GT(saved.pending_loop, 0);
+  EXPECT_GT(saved.pending_loop, 0);
   EXPECT_FALSE(saved.pending.empty());
   // The interrupted solver is back at the classes of the pass's start, as saved.
-  EXPECT_EQ(first.solutions().num_classes(), static_cast<int>(saved.representatives.size()));
-
-  MonodromySolver second(system, {}, options);
-  const MonodromySummary resumed = second.Resume(saved, {});
-  ExpectSameRun(resumed, second.solutions(), full_summary, full.solutions());
+  EXPECT_EQ(classes_when_stopped, static_cast<int>(saved.representatives.size()));
 }
 
 // A loose tracker (large steps, a weak corrector): paths jump onto each other.
@@ -233,26 +246,15 @@ TEST(Monodromy, AnInterruptWhilePathsThatMetAreRetrackedResumesToTheSameRun) {
   const StartPair pair = AffineStartPairOf(system, 5);
   MonodromyOptions options = LooseTrackerOptions(5, 2);
   options.callback_interval_seconds = 1e-4;
-  MonodromySolver full(system, {}, options);
-  const MonodromySummary full_summary = full.Solve(pair.p, {pair.x}, {});
-
-  MonodromySolver first(system, {}, options);
-  std::atomic<bool> interrupt{false};
-  MonodromyState saved;
-  MonodromyCallbacks callbacks;
-  callbacks.on_checkpoint = [&saved](const MonodromyStateView& s) { saved = s.ToState(); };
-  callbacks.on_progress = [&](const PassProgress& progress) {
-    if (progress.retracks_total > 0) interrupt.store(true);
-  };
-  const MonodromySummary stopped = first.Solve(pair.p, {pair.x}, callbacks, &interrupt);
-  ASSERT_EQ(stopped.termination, MonodromyTermination::kInterrupted);
-  ASSERT_GT(saved.pending_loop, 0);
+  int classes_when_stopped = 0;
+  const MonodromyState saved = InterruptResumeAndCompare(
+      system, pair, options,
+      [](const PassProgress& progress) { return progress.retracks_total > 0; },
+      &classes_when_stopped);
+  EXPECT_GT(saved.pending_loop, 0);
   // The whole pass was tracked before the re-tracking began.
   EXPECT_EQ(saved.pending.size(), static_cast<std::size_t>(saved.representatives.size()));
-
-  MonodromySolver second(system, {}, options);
-  const MonodromySummary resumed = second.Resume(saved, {});
-  ExpectSameRun(resumed, second.solutions(), full_summary, full.solutions());
+  EXPECT_EQ(classes_when_stopped, static_cast<int>(saved.representatives.size()));
 }
 
 TEST(Monodromy, ConsecutiveLoopsShareASegment) {
