@@ -44,21 +44,23 @@ double SolutionSet::Key(const VectorXc& x) const {
 
 namespace {
 
+// Slack of the key window for the rounding of the keys themselves.
+constexpr double kKeyWindowSlack = 1.01;
+
+}  // namespace
+
 // Points are indexed by accuracy level: level 0 holds those known to the tolerance, level k
 // those known to within 10^k times it. The key window of a lookup in a level must cover the
 // loosest point of that level, so one index for all would make every lookup as wide as the
 // loosest point allows: with 1% of 1.7 million points known to 1e-6, a hundred candidates per
 // lookup (and a point known to 1e-4 stalled a pass of the seven-pose Watt I run for minutes).
-int AccuracyLevel(double accuracy, double tolerance, int levels) {
-  int level = 0;
-  for (double bound = tolerance; accuracy > bound && level + 1 < levels; bound *= 10) ++level;
-  return level;
+SolutionSet::IndexLevel& SolutionSet::LevelFor(double accuracy) {
+  std::size_t level = 0;
+  for (double bound = tolerance_; accuracy > bound && level + 1 < levels_.size(); bound *= 10) {
+    ++level;
+  }
+  return levels_[level];
 }
-
-// Slack of the key window for the rounding of the keys themselves.
-constexpr double kKeyWindowSlack = 1.01;
-
-}  // namespace
 
 int SolutionSet::FindPoint(const VectorXc& x, double accuracy) const {
   const double scale = std::max(1.0, x.cwiseAbs().maxCoeff());
@@ -99,8 +101,7 @@ void SolutionSet::AddPoint(const VectorXc& x, int cls, double accuracy) {
   class_of_.push_back(cls);
   accuracy_.push_back(accuracy);
   classes_[static_cast<std::size_t>(cls)].push_back(id);
-  IndexLevel& level =
-      levels_[static_cast<std::size_t>(AccuracyLevel(accuracy, tolerance_, kIndexLevels))];
+  IndexLevel& level = LevelFor(accuracy);
   level.max_accuracy = std::max(level.max_accuracy, accuracy);
   level.index.emplace(Key(x), id);
 }
@@ -112,9 +113,7 @@ void SolutionSet::TruncateClasses(int count) {
   const int first = classes_[static_cast<std::size_t>(count)].front();
   for (int id = num_points() - 1; id >= first; --id) {
     const std::size_t sid = static_cast<std::size_t>(id);
-    std::multimap<double, int>& index =
-        levels_[static_cast<std::size_t>(AccuracyLevel(accuracy_[sid], tolerance_, kIndexLevels))]
-            .index;
+    std::multimap<double, int>& index = LevelFor(accuracy_[sid]).index;
     auto [begin, end] = index.equal_range(Key(points_[sid]));
     for (auto it = begin; it != end; ++it) {
       if (it->second == id) {

@@ -75,8 +75,8 @@ class SolutionSet {
     std::multimap<double, int> index;
     double max_accuracy = 0.0;
   };
-  static constexpr int kIndexLevels = 10;
-  std::vector<IndexLevel> levels_ = std::vector<IndexLevel>(kIndexLevels);
+  std::vector<IndexLevel> levels_ = std::vector<IndexLevel>(10);
+  IndexLevel& LevelFor(double accuracy);
   std::vector<std::vector<int>> classes_;
   int orbit_size_ = 1;
 };
